@@ -1,0 +1,149 @@
+#pragma once
+// One control step: reference (16) -> tracking errors (18) -> virtual controls (24) -> filtered α̇
+// -> inner loop (NITSMC or BSC) -> model inversion (28) -> per-channel output limit with
+// anti-windup. No heap, no exceptions, no I/O: the same source builds for the host and the MCU.
+#include "quv/control/derivative_filter.hpp"
+#include "quv/control/inner_loop.hpp"
+#include "quv/control/outer_law.hpp"
+#include "quv/control/reference.hpp"
+#include "quv/control/scalar_math.hpp"
+#include "quv/control/state.hpp"
+#include "quv/control/vehicle_model.hpp"
+#include "quv/control/vehicle_params.hpp"
+
+namespace quv {
+
+enum ControlFlag : unsigned {
+  // bits 0..3 are the ReferenceFlag bits of the desired motion
+  kCtrlInvalidState = 1u << 8,   // NaN/Inf or |φ|, |θ| beyond the limit in the navigation state
+  kCtrlInvalidStep = 1u << 9,    // dt not finite and positive
+  kCtrlLimitedU1 = 1u << 10,     // an output limit cut the demand (anti-windup active)
+  kCtrlLimitedU2 = 1u << 11,
+  kCtrlLimitedU3 = 1u << 12,
+  kCtrlNonFiniteOutput = 1u << 13,  // the law produced NaN/Inf (should never happen): zero output
+};
+
+/// Flags under which the output is a zero wrench and no internal state moved.
+inline constexpr unsigned kCtrlRejected =
+    kCtrlInvalidState | kCtrlInvalidStep | kCtrlNonFiniteOutput | kRefTiltLimit | kRefNonFinite;
+
+template <class T> struct ControllerConfig {
+  VehicleParams<T> model;  // the controller's own copy of the vehicle
+  OuterGains<T> outer;
+  ReferenceLimits<T> reference;
+  T filter_tau_s;          // time constant of the α̇ filter
+  Wrench<T> output_limit;  // |U_i| limit per channel; +inf for none
+  T max_attitude;          // |φ|, |θ| of the navigation state beyond this are rejected, rad
+};
+
+template <class T> struct ControlOutput {
+  Wrench<T> U;         // what to apply (after the limit)
+  Wrench<T> U_demand;  // what the law asked for
+  DesiredMotion<T> desired;
+  TrackingError<T> error;
+  VirtualControl<T> alpha;
+  T alpha_dot[3];
+  unsigned flags;
+  bool ok() const { return (flags & kCtrlRejected) == 0; }
+};
+
+template <class T> bool nav_state_valid(const NavState<T>& x, T max_attitude) {
+  const T v[10] = {x.xi, x.eta, x.zeta, x.phi, x.theta, x.u, x.v, x.w, x.p, x.q};
+  for (T c : v)
+    if (!sm::isfinite(c)) return false;
+  return sm::abs(x.phi) < max_attitude && sm::abs(x.theta) < max_attitude;
+}
+
+template <class T, class InnerLoop> class TrackingController {
+ public:
+  TrackingController(const ControllerConfig<T>& cfg, const typename InnerLoop::Gains& gains)
+      : cfg_(cfg), inner_(gains) {}
+
+  ControlOutput<T> step(const NavState<T>& x, const TrajectoryPoint<T>& ref, T dt_s) {
+    ControlOutput<T> out{};
+    if (!(dt_s > T(0)) || !sm::isfinite(dt_s)) return rejected(out, kCtrlInvalidStep);
+    if (!nav_state_valid(x, cfg_.max_attitude)) return rejected(out, kCtrlInvalidState);
+    out.desired = desired_motion(ref, cfg_.reference);
+    out.flags = out.desired.flags;
+    if (!out.desired.usable()) return rejected(out, out.flags);
+
+    commit_pending();
+    out.error = tracking_error(x, ref, out.desired);
+    out.alpha = virtual_control(x, out.desired, out.error, cfg_.outer);
+
+    InnerLoopInput<T> in{};
+    const T alpha[3] = {out.alpha.alpha_w, out.alpha.alpha_p, out.alpha.alpha_q};
+    const T rate[3] = {x.w, x.p, x.q};
+    for (int i = 0; i < 3; ++i) {
+      in.e2[i] = rate[i] - alpha[i];
+      in.alpha_dot[i] = out.alpha_dot[i] = filter_[i].update(alpha[i], dt_s, cfg_.filter_tau_s);
+    }
+    in.error = out.error;
+    in.phi = x.phi;
+
+    out.U_demand = wrench_for_accel(cfg_.model, x, inner_.accel_command(in));
+    if (!sm::isfinite(out.U_demand.U1) || !sm::isfinite(out.U_demand.U2) || !sm::isfinite(out.U_demand.U3)) {
+      pending_valid_ = false;
+      return rejected(out, out.flags | kCtrlNonFiniteOutput);
+    }
+    out.U = {limit(out.U_demand.U1, cfg_.output_limit.U1), limit(out.U_demand.U2, cfg_.output_limit.U2),
+             limit(out.U_demand.U3, cfg_.output_limit.U3)};
+    if (out.U.U1 != out.U_demand.U1) out.flags |= kCtrlLimitedU1;
+    if (out.U.U2 != out.U_demand.U2) out.flags |= kCtrlLimitedU2;
+    if (out.U.U3 != out.U_demand.U3) out.flags |= kCtrlLimitedU3;
+
+    for (int i = 0; i < 3; ++i) pending_e2_[i] = in.e2[i];
+    pending_dt_s_ = dt_s;
+    pending_demand_ = out.U_demand;
+    pending_applied_ = out.U;
+    pending_valid_ = true;
+    return out;
+  }
+
+  /// What the actuators really produced for the last step (for example after thrust allocation
+  /// desaturated it). The inner loop's anti-windup then judges saturation by this, not by the
+  /// controller's own per-channel limit.
+  void report_achieved(const Wrench<T>& achieved) {
+    if (pending_valid_) pending_applied_ = achieved;
+  }
+
+  void reset() {
+    inner_.reset();
+    for (auto& f : filter_) f.reset();
+    pending_valid_ = false;
+  }
+
+  const InnerLoop& inner() const { return inner_; }
+  const ControllerConfig<T>& config() const { return cfg_; }
+
+ private:
+  static T limit(T u, T lim) { return sm::clamp(u, -lim, lim); }
+
+  static ControlOutput<T>& rejected(ControlOutput<T>& out, unsigned flags) {
+    out.flags = flags;
+    out.U = out.U_demand = {T(0), T(0), T(0)};
+    return out;
+  }
+
+  // The integral of the previous step's error is taken at the start of the next one, so that an
+  // achieved wrench reported in between decides the anti-windup.
+  void commit_pending() {
+    if (!pending_valid_) return;
+    const int windup[3] = {windup_side(pending_demand_.U1, pending_applied_.U1),
+                           windup_side(pending_demand_.U2, pending_applied_.U2),
+                           windup_side(pending_demand_.U3, pending_applied_.U3)};
+    inner_.integrate(pending_e2_, pending_dt_s_, windup);
+    pending_valid_ = false;
+  }
+
+  ControllerConfig<T> cfg_;
+  InnerLoop inner_;
+  DerivativeFilter<T> filter_[3];
+  T pending_e2_[3]{};
+  T pending_dt_s_{0};
+  Wrench<T> pending_demand_{};
+  Wrench<T> pending_applied_{};
+  bool pending_valid_{false};
+};
+
+}  // namespace quv

@@ -1,0 +1,25 @@
+#pragma once
+// What every inner loop (NITSMC, BSC) sees and returns. The inner loop turns the velocity errors
+// e2 = (w, p, q) - α and the filtered α̇ into wanted body accelerations; the controller then
+// inverts its own vehicle model to get U (eq. 28's model-cancellation terms).
+#include "quv/control/outer_law.hpp"
+#include "quv/control/state.hpp"
+
+namespace quv {
+
+template <class T> struct InnerLoopInput {
+  T e2[3];         // w - α_w, p - α_p, q - α_q
+  T alpha_dot[3];  // filtered dα/dt
+  TrackingError<T> error;  // outer-loop errors (backstepping's coupling terms use them)
+  T phi;           // current roll, rad
+};
+
+/// Direction in which a channel's output was cut by a limit: +1 demand above the upper limit,
+/// -1 below the lower one, 0 not limited. Anti-windup stops integrating toward that side.
+template <class T> int windup_side(T demand, T applied) {
+  if (demand > applied) return 1;
+  if (demand < applied) return -1;
+  return 0;
+}
+
+}  // namespace quv

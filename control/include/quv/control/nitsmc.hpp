@@ -1,0 +1,69 @@
+#pragma once
+// Nonsingular integral terminal sliding mode inner loop, eqs. (25)-(29) with errata E12-E13.
+// Per channel: e1 = ∫ e2 dt, s = e1 + (1/β) sig(e2)^(a/b), and the wanted acceleration
+//   ν̇ = α̇ - β (b/a) sig(e2)^(2 - a/b) - h sat(s/Δ),
+// which makes ṡ = -(h/β)(a/b)|e2|^(a/b - 1) sat(s/Δ) when the model is exact.
+#include "quv/control/inner_loop.hpp"
+#include "quv/control/scalar_math.hpp"
+
+namespace quv {
+
+template <class T> struct NitsmcChannelGains {
+  T beta;      // > 0, 1/s
+  T a, b;      // positive odd integers with 1 < a/b < 2 (stored as T)
+  T h;         // reaching gain, channel acceleration units
+  T boundary;  // Δ of sat(), same units as s
+};
+
+template <class T> struct NitsmcGains {
+  NitsmcChannelGains<T> ch[3];  // w, p, q
+};
+
+template <class T> T nitsmc_surface(T e1, T e2, const NitsmcChannelGains<T>& g) {
+  return e1 + sm::sig_pow(e2, g.a / g.b) / g.beta;
+}
+
+template <class T> T nitsmc_accel(T e1, T e2, T alpha_dot, const NitsmcChannelGains<T>& g) {
+  const T s = nitsmc_surface(e1, e2, g);
+  return alpha_dot - g.beta * (g.b / g.a) * sm::sig_pow(e2, T(2) - g.a / g.b) - g.h * sm::sat(s, g.boundary);
+}
+
+/// ṡ on the ideal sliding dynamics: the closed form the law is built to produce.
+template <class T> T nitsmc_surface_rate_ideal(T e1, T e2, const NitsmcChannelGains<T>& g) {
+  const T r = g.a / g.b;
+  return -(g.h / g.beta) * r * sm::pow(sm::abs(e2), r - T(1)) * sm::sat(nitsmc_surface(e1, e2, g), g.boundary);
+}
+
+template <class T> class NitsmcInnerLoop {
+ public:
+  using Gains = NitsmcGains<T>;
+  explicit NitsmcInnerLoop(const Gains& g) : gains_(g) {}
+
+  ChannelAccel<T> accel_command(const InnerLoopInput<T>& in) const {
+    T out[3];
+    for (int i = 0; i < 3; ++i) out[i] = nitsmc_accel(e1_[i], in.e2[i], in.alpha_dot[i], gains_.ch[i]);
+    return {out[0], out[1], out[2]};
+  }
+
+  /// e1 += e2 dt, except toward a side where the output is limited (conditional integration):
+  /// U falls as e1 rises (∂U/∂e1 = -inertia h/Δ inside the layer), so integrating e2 moves U by -e2.
+  void integrate(const T (&e2)[3], T dt_s, const int (&windup)[3]) {
+    for (int i = 0; i < 3; ++i) {
+      const bool pushes_up = e2[i] < T(0);
+      const bool pushes_down = e2[i] > T(0);
+      if ((windup[i] > 0 && pushes_up) || (windup[i] < 0 && pushes_down)) continue;
+      e1_[i] += e2[i] * dt_s;
+    }
+  }
+
+  T integral(int channel) const { return e1_[channel]; }
+  T surface(int channel, T e2) const { return nitsmc_surface(e1_[channel], e2, gains_.ch[channel]); }
+  void reset() { e1_[0] = e1_[1] = e1_[2] = T(0); }
+  const Gains& gains() const { return gains_; }
+
+ private:
+  Gains gains_;
+  T e1_[3]{T(0), T(0), T(0)};
+};
+
+}  // namespace quv

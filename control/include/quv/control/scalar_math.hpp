@@ -1,0 +1,58 @@
+#pragma once
+// Scalar helpers the control law is written in. The law is a template on the scalar type; it calls
+// math only through this namespace, so a fixed-point type can join later by adding overloads here
+// (found by ADL for a class type) without touching the law.
+#include <cmath>
+#include <type_traits>
+
+namespace quv::sm {
+
+template <class T> constexpr T zero() { return T(0); }
+template <class T> constexpr T one() { return T(1); }
+
+inline float sin(float x) { return std::sin(x); }
+inline double sin(double x) { return std::sin(x); }
+inline float cos(float x) { return std::cos(x); }
+inline double cos(double x) { return std::cos(x); }
+inline float tan(float x) { return std::tan(x); }
+inline double tan(double x) { return std::tan(x); }
+inline float atan(float x) { return std::atan(x); }
+inline double atan(double x) { return std::atan(x); }
+inline float atan2(float y, float x) { return std::atan2(y, x); }
+inline double atan2(double y, double x) { return std::atan2(y, x); }
+inline float sqrt(float x) { return std::sqrt(x); }
+inline double sqrt(double x) { return std::sqrt(x); }
+inline float pow(float x, float e) { return std::pow(x, e); }
+inline double pow(double x, double e) { return std::pow(x, e); }
+inline float exp(float x) { return std::exp(x); }
+inline double exp(double x) { return std::exp(x); }
+inline float abs(float x) { return std::fabs(x); }
+inline double abs(double x) { return std::fabs(x); }
+inline bool isfinite(float x) { return std::isfinite(x); }
+inline bool isfinite(double x) { return std::isfinite(x); }
+
+/// sgn(x) in {-1, 0, +1}.
+template <class T> T sgn(T x) {
+  if (x > zero<T>()) return one<T>();
+  if (x < zero<T>()) return -one<T>();
+  return zero<T>();
+}
+
+/// sig(x)^r = |x|^r sgn(x): the sign-preserving power the corrected eq. (26) needs (errata E12).
+/// pow(0, r) is 0 for r > 0, so the value is continuous at 0 without a special case beyond sgn.
+template <class T> T sig_pow(T x, T r) {
+  if (x == zero<T>()) return zero<T>();
+  return pow(abs(x), r) * sgn(x);
+}
+
+/// Boundary-layer saturation of eq. (29): sat(s) = s/Δ inside |s| <= Δ, sgn(s) outside.
+template <class T> T sat(T s, T boundary) {
+  const T x = s / boundary;
+  if (x > one<T>()) return one<T>();
+  if (x < -one<T>()) return -one<T>();
+  return x;
+}
+
+template <class T> T clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+}  // namespace quv::sm

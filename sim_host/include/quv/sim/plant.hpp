@@ -1,0 +1,50 @@
+#pragma once
+// The simulated vehicle: Fossen's 6-DOF form M ν̇ + C(ν)ν + D ν + g(η) = τ with the paper's
+// matrices (7)-(11) and the first-principles restoring vector of errata E4 (ζ up).
+// "Yaw held" freezes ψ and r at zero, standing in for the ideal yaw loop the paper assumes
+// (errata §0); with it the model reduces to eq. (15).
+#include <Eigen/Core>
+
+#include "quv/control/state.hpp"
+#include "quv/control/vehicle_params.hpp"
+
+namespace quv::sim {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+
+/// x = [η; ν] = [ξ, η, ζ, φ, θ, ψ, u, v, w, p, q, r].
+struct PlantState {
+  Vec12 x = Vec12::Zero();
+  NavState<double> nav() const;
+  static PlantState from_nav(const NavState<double>& n);
+};
+
+class Plant {
+ public:
+  Plant(const VehicleParams<double>& params, bool hold_yaw);
+
+  Mat6 mass_matrix() const { return mass_; }       // M = M_RB + M_A, eqs. (7), (8)
+  Mat6 coriolis(const Vec6& nu) const;             // C = C_RB + C_A, eqs. (9), (10)
+  Mat6 damping() const { return damping_; }        // D, eq. (11)
+  Vec6 restoring(const Vec6& eta) const;           // g(η), errata E4
+
+  /// ẋ for body forces/moments τ.
+  Vec12 derivative(const Vec12& x, const Vec6& tau) const;
+  bool holds_yaw() const { return hold_yaw_; }
+  const VehicleParams<double>& params() const { return p_; }
+
+ private:
+  VehicleParams<double> p_;
+  bool hold_yaw_;
+  Mat6 mass_, mass_inv_, damping_;
+};
+
+/// τ = [0, 0, U1, U2, U3, 0] (eq. 13).
+Vec6 wrench_to_tau(const Wrench<double>& U);
+
+/// 0.5 νᵀ M ν: with τ = 0 and neutral buoyancy it can only fall (damping is dissipative, C is skew).
+double kinetic_energy(const Plant& plant, const Vec12& x);
+
+}  // namespace quv::sim

@@ -1,0 +1,21 @@
+#pragma once
+// Everything one simulated run is made of: the plant's vehicle, the controller's configuration
+// (with its own vehicle model), the gains of both inner loops, and the actuator limit.
+#include <limits>
+
+#include "quv/control/paper_defaults.hpp"
+
+namespace quv::sim {
+
+struct SimParams {
+  VehicleParams<double> plant = paper_vehicle();
+  ControllerConfig<double> controller = default_controller_config();
+  NitsmcGains<double> nitsmc = default_nitsmc_gains();
+  BacksteppingGains<double> bsc = default_bsc_gains();
+  // |U| the ideal actuators can give (the plant clips to it); +inf for unlimited.
+  Wrench<double> actuator_limit = {kDefaultThrustLimit_N,
+                                   std::numeric_limits<double>::infinity(),
+                                   std::numeric_limits<double>::infinity()};
+};
+
+}  // namespace quv::sim

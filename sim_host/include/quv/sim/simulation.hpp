@@ -1,0 +1,45 @@
+#pragma once
+// Closed-loop run in one process: RK4 plant at a fixed step, controller at its own rate with a
+// zero-order hold on U between control steps.
+#include <string>
+#include <vector>
+
+#include "quv/sim/scenario.hpp"
+#include "quv/sim/sim_params.hpp"
+
+namespace quv::sim {
+
+enum class ControllerKind { Nitsmc, Bsc };
+const char* controller_name(ControllerKind k);
+bool parse_controller(const std::string& name, ControllerKind& out);
+
+struct RunConfig {
+  ScenarioKind scenario = ScenarioKind::Helix;
+  ControllerKind controller = ControllerKind::Nitsmc;
+  double duration_s = 800.0;
+  double dt_s = 0.001;       // plant integration step
+  double control_hz = 100.0;
+};
+
+/// One row of the log, taken at each control step (the U is the one held until the next).
+struct Sample {
+  double t_s;
+  NavState<double> nav;
+  TrajectoryPoint<double> ref;
+  double phi_d, theta_d, w_d;
+  Wrench<double> U;
+  unsigned flags;
+};
+
+struct RunResult {
+  std::vector<Sample> samples;
+  unsigned rejected_steps = 0;  // control steps the controller refused (flagged, zero output)
+};
+
+/// Checks a run configuration; returns an empty string when it is fine, else the problem.
+std::string validate(const RunConfig& cfg);
+
+/// Runs the closed loop. The configuration must have passed validate().
+RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params);
+
+}  // namespace quv::sim

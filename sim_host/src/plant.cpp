@@ -1,0 +1,96 @@
+#include "quv/sim/plant.hpp"
+
+#include <cmath>
+
+#include "quv/control/frames.hpp"
+
+namespace quv::sim {
+
+NavState<double> PlantState::nav() const {
+  return {x(0), x(1), x(2), x(3), x(4), x(6), x(7), x(8), x(9), x(10)};
+}
+
+PlantState PlantState::from_nav(const NavState<double>& n) {
+  PlantState s;
+  s.x << n.xi, n.eta, n.zeta, n.phi, n.theta, 0.0, n.u, n.v, n.w, n.p, n.q, 0.0;
+  return s;
+}
+
+Plant::Plant(const VehicleParams<double>& params, bool hold_yaw) : p_(params), hold_yaw_(hold_yaw) {
+  Vec6 m_diag;
+  m_diag << p_.m - p_.X_udot, p_.m - p_.Y_vdot, p_.m - p_.Z_wdot, p_.I_x - p_.K_pdot, p_.I_y - p_.M_qdot,
+      p_.I_z - p_.N_rdot;
+  mass_ = m_diag.asDiagonal();
+  mass_inv_ = m_diag.cwiseInverse().asDiagonal();
+  Vec6 d_diag;
+  d_diag << p_.X_u, p_.Y_v, p_.Z_w, p_.K_p, p_.M_q, p_.N_r;
+  damping_ = (-d_diag).asDiagonal();
+}
+
+namespace {
+// S(a) b = a × b.
+Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d s;
+  s << 0, -a(2), a(1), a(2), 0, -a(0), -a(1), a(0), 0;
+  return s;
+}
+}  // namespace
+
+Mat6 Plant::coriolis(const Vec6& nu) const {
+  // Both matrices are Fossen's skew forms (errata E3): C_RB for the CG at the origin, and C_A with
+  // A1 = (X_u̇ u, Y_v̇ v, Z_ẇ w), A2 = (K_ṗ p, M_q̇ q, N_ṙ r). The paper's (9), (10) are these written out.
+  const Eigen::Vector3d v1 = nu.head<3>(), v2 = nu.tail<3>();
+  const Eigen::Vector3d inertia(p_.I_x, p_.I_y, p_.I_z);
+  Mat6 c_rb = Mat6::Zero();
+  c_rb.block<3, 3>(0, 3) = -p_.m * skew(v1);
+  c_rb.block<3, 3>(3, 0) = -p_.m * skew(v1);
+  c_rb.block<3, 3>(3, 3) = -skew(inertia.cwiseProduct(v2));
+  const Eigen::Vector3d a1(p_.X_udot * nu(0), p_.Y_vdot * nu(1), p_.Z_wdot * nu(2));
+  const Eigen::Vector3d a2(p_.K_pdot * nu(3), p_.M_qdot * nu(4), p_.N_rdot * nu(5));
+  Mat6 c_a = Mat6::Zero();
+  c_a.block<3, 3>(0, 3) = skew(a1);
+  c_a.block<3, 3>(3, 0) = skew(a1);
+  c_a.block<3, 3>(3, 3) = skew(a2);
+  return c_rb + c_a;
+}
+
+Vec6 Plant::restoring(const Vec6& eta) const {
+  const double cf = std::cos(eta(3)), sf = std::sin(eta(3));
+  const double ct = std::cos(eta(4)), st = std::sin(eta(4));
+  const double BmW = p_.B - p_.W;
+  Vec6 g;
+  g << BmW * st, -BmW * ct * sf, -BmW * ct * cf, p_.z_B * p_.B * ct * sf, p_.z_B * p_.B * st, 0.0;
+  return g;
+}
+
+Vec12 Plant::derivative(const Vec12& x, const Vec6& tau) const {
+  Vec6 eta = x.head<6>();
+  Vec6 nu = x.tail<6>();
+  if (hold_yaw_) {
+    eta(5) = 0.0;
+    nu(5) = 0.0;
+  }
+  const Vec6 nu_dot = mass_inv_ * (tau - coriolis(nu) * nu - damping_ * nu - restoring(eta));
+  Vec12 dx;
+  dx.head<3>() = rotation_body_to_earth(eta(3), eta(4), eta(5)) * nu.head<3>();
+  dx.segment<3>(3) = euler_rate_matrix(eta(3), eta(4)) * nu.tail<3>();
+  dx.tail<6>() = nu_dot;
+  if (hold_yaw_) {
+    dx(5) = 0.0;
+    dx(11) = 0.0;
+  }
+  return dx;
+}
+
+Vec6 wrench_to_tau(const Wrench<double>& U) {
+  Vec6 tau;
+  tau << 0.0, 0.0, U.U1, U.U2, U.U3, 0.0;
+  return tau;
+}
+
+double kinetic_energy(const Plant& plant, const Vec12& x) {
+  const Vec6 nu = x.tail<6>();
+  return 0.5 * nu.dot(plant.mass_matrix() * nu);
+}
+
+}  // namespace quv::sim

@@ -1,0 +1,90 @@
+#include "quv/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <variant>
+
+#include "quv/control/backstepping.hpp"
+#include "quv/control/controller.hpp"
+#include "quv/control/nitsmc.hpp"
+#include "quv/sim/plant.hpp"
+#include "quv/sim/rk4.hpp"
+
+namespace quv::sim {
+
+const char* controller_name(ControllerKind k) { return k == ControllerKind::Nitsmc ? "nitsmc" : "bsc"; }
+
+bool parse_controller(const std::string& name, ControllerKind& out) {
+  if (name == "nitsmc") out = ControllerKind::Nitsmc;
+  else if (name == "bsc") out = ControllerKind::Bsc;
+  else return false;
+  return true;
+}
+
+namespace {
+constexpr double kMaxSteps = 2e9;  // plant steps a run may take before it is refused
+
+// Control period as a whole number of plant steps, or 0 if it is not one.
+long steps_per_control(const RunConfig& c) {
+  const double ratio = 1.0 / (c.control_hz * c.dt_s);
+  const long n = std::lround(ratio);
+  return (n >= 1 && std::fabs(ratio - n) < 1e-6 * ratio) ? n : 0;
+}
+}  // namespace
+
+std::string validate(const RunConfig& c) {
+  std::ostringstream why;
+  if (!std::isfinite(c.dt_s) || c.dt_s <= 0) why << "dt must be a positive number of seconds (got " << c.dt_s << ")";
+  else if (!std::isfinite(c.control_hz) || c.control_hz <= 0)
+    why << "control rate must be a positive number of Hz (got " << c.control_hz << ")";
+  else if (!std::isfinite(c.duration_s) || c.duration_s <= 0)
+    why << "duration must be a positive number of seconds (got " << c.duration_s << ")";
+  else if (steps_per_control(c) == 0)
+    why << "the control period 1/" << c.control_hz << " s is not a whole number of plant steps of " << c.dt_s
+        << " s";
+  else if (c.duration_s / c.dt_s > kMaxSteps)
+    why << "duration " << c.duration_s << " s at dt " << c.dt_s << " s is more than " << kMaxSteps
+        << " plant steps";
+  else if (c.duration_s * c.control_hz < 1.0)
+    why << "duration " << c.duration_s << " s is shorter than one control period";
+  return why.str();
+}
+
+RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params) {
+  using Nitsmc = TrackingController<double, NitsmcInnerLoop<double>>;
+  using Bsc = TrackingController<double, BacksteppingInnerLoop<double>>;
+  std::variant<Nitsmc, Bsc> controller =
+      cfg.controller == ControllerKind::Nitsmc ? std::variant<Nitsmc, Bsc>(Nitsmc(params.controller, params.nitsmc))
+                                               : std::variant<Nitsmc, Bsc>(Bsc(params.controller, params.bsc));
+  const Plant plant(params.plant, /*hold_yaw=*/true);
+  PlantState state = PlantState::from_nav(initial_state(cfg.scenario));
+
+  const long per_control = steps_per_control(cfg);
+  const double control_dt = per_control * cfg.dt_s;
+  const long n_control = static_cast<long>(std::floor(cfg.duration_s / control_dt + 1e-9));
+
+  RunResult result;
+  result.samples.reserve(static_cast<size_t>(n_control) + 1);
+  for (long k = 0; k <= n_control; ++k) {
+    const double t = k * control_dt;
+    const NavState<double> nav = state.nav();
+    const TrajectoryPoint<double> ref = desired_trajectory(cfg.scenario, t);
+    const ControlOutput<double> out =
+        std::visit([&](auto& c) { return c.step(nav, ref, control_dt); }, controller);
+    if (!out.ok()) ++result.rejected_steps;
+    Wrench<double> U = out.U;
+    U.U1 = std::clamp(U.U1, -params.actuator_limit.U1, params.actuator_limit.U1);
+    U.U2 = std::clamp(U.U2, -params.actuator_limit.U2, params.actuator_limit.U2);
+    U.U3 = std::clamp(U.U3, -params.actuator_limit.U3, params.actuator_limit.U3);
+    std::visit([&](auto& c) { c.report_achieved(U); }, controller);
+    result.samples.push_back({t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, U, out.flags});
+    if (k == n_control) break;
+    const Vec6 tau = wrench_to_tau(U);
+    const auto f = [&](const Vec12& x) { return plant.derivative(x, tau); };
+    for (long i = 0; i < per_control; ++i) state.x = rk4_step(f, state.x, cfg.dt_s);
+  }
+  return result;
+}
+
+}  // namespace quv::sim

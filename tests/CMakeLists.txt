@@ -1,0 +1,8 @@
+include(GoogleTest)
+
+# One executable per layer, so a failure points at the layer.
+function(quv_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE quv_sim GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,1 @@
+# User-facing programs live here; each subfolder has one job.
