@@ -6,3 +6,8 @@ function(quv_test name label)
   target_link_libraries(${name} PRIVATE quv_sim GTest::gtest_main)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+add_subdirectory(control)
+add_subdirectory(sim_host)
+add_subdirectory(closed_loop)
+add_subdirectory(cli)

@@ -1,0 +1,1 @@
+# tests/cli: registered with quv_test(<name> <label> <sources...>)

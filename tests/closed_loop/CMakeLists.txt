@@ -1,0 +1,1 @@
+# tests/closed_loop: registered with quv_test(<name> <label> <sources...>)

@@ -1,0 +1,1 @@
+# tests/control: registered with quv_test(<name> <label> <sources...>)

@@ -1,0 +1,1 @@
+# tests/sim_host: registered with quv_test(<name> <label> <sources...>)

@@ -1,0 +1,1 @@
+# quv-bench: Google Benchmark figures
