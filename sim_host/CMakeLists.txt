@@ -3,6 +3,13 @@ add_library(quv_sim STATIC
   src/scenario.cpp
   src/simulation.cpp
   src/metrics.cpp
+  src/params_json.cpp
+  src/run_output.cpp
+  src/replay.cpp
 )
 target_include_directories(quv_sim PUBLIC include)
-target_link_libraries(quv_sim PUBLIC quv_control Eigen3::Eigen)
+target_link_libraries(quv_sim PUBLIC quv_control Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+add_executable(quv-sim app/quv_sim_main.cpp app/plots.cpp)
+target_link_libraries(quv-sim PRIVATE quv_sim CLI11::CLI11)
+target_compile_definitions(quv-sim PRIVATE QUV_PLOT_DIR="${PROJECT_SOURCE_DIR}/tools/plot")

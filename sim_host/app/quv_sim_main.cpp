@@ -1,0 +1,188 @@
+// quv-sim: the scenario runner. Runs the paper's scenarios in one process (plant + controller),
+// compares the two inner loops, and replays recorded inputs open-loop.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "plots.hpp"
+#include "quv/sim/metrics.hpp"
+#include "quv/sim/params_json.hpp"
+#include "quv/sim/replay.hpp"
+#include "quv/sim/run_output.hpp"
+#include "quv/sim/simulation.hpp"
+
+namespace fs = std::filesystem;
+using namespace quv;
+using namespace quv::sim;
+
+namespace {
+
+// Exit codes: 0 ok, 1 run problem (I/O, plots), 2 bad command line or input.
+constexpr int kExitRunError = 1;
+constexpr int kExitBadInput = 2;
+
+int fail(int code, const std::string& message) {
+  std::cerr << "quv-sim: error: " << message << "\n";
+  return code;
+}
+
+std::string make_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return "cannot create output folder " + dir + ": " + ec.message();
+  return "";
+}
+
+struct CommonOptions {
+  std::string scenario = "helix";
+  std::string params_file;
+  std::string out_dir;
+  double duration_s = 800.0;
+  double dt_s = 0.01;
+  double control_hz = 100.0;
+  bool no_plots = false;
+};
+
+void add_common(CLI::App* cmd, CommonOptions& o, bool with_scenario_default) {
+  auto* s = cmd->add_option("--scenario", o.scenario, "helix | aggressive | depth");
+  if (!with_scenario_default) s->required();
+  cmd->add_option("--duration", o.duration_s, "simulated time, s")->capture_default_str();
+  cmd->add_option("--dt", o.dt_s, "plant integration step, s")->capture_default_str();
+  cmd->add_option("--control-hz", o.control_hz, "controller rate, Hz (a whole number of plant steps)")
+      ->capture_default_str();
+  cmd->add_option("--params", o.params_file, "parameter file (JSON, see docs/parameters.md)");
+  cmd->add_flag("--no-plots", o.no_plots, "write the CSV and JSON only");
+}
+
+// Builds and checks what every simulating command needs. Returns "" or the problem.
+std::string prepare(const CommonOptions& o, const std::string& controller, RunConfig& cfg, SimParams& params) {
+  const auto scenario = parse_scenario(o.scenario);
+  if (!scenario) return "unknown scenario '" + o.scenario + "' (expected helix, aggressive or depth)";
+  cfg.scenario = *scenario;
+  if (!parse_controller(controller, cfg.controller))
+    return "unknown controller '" + controller + "' (expected nitsmc or bsc)";
+  cfg.duration_s = o.duration_s;
+  cfg.dt_s = o.dt_s;
+  cfg.control_hz = o.control_hz;
+  if (std::string err = validate(cfg); !err.empty()) return err;
+  if (!o.params_file.empty()) return load_params_file(o.params_file, params);
+  return "";
+}
+
+std::string write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  return out.good() ? "" : "cannot write " + path;
+}
+
+// One closed-loop run into `dir`: trajectory.csv, summary.json and (unless disabled) the plots.
+int run_into(const RunConfig& cfg, const SimParams& params, const std::string& dir, bool plots, nlohmann::json* summary) {
+  if (std::string err = make_dir(dir); !err.empty()) return fail(kExitRunError, err);
+  const RunResult run = run_closed_loop(cfg, params);
+  const nlohmann::json doc = summary_to_json(cfg, summarize(cfg.scenario, run));
+  if (std::string err = write_trajectory_csv(dir + "/trajectory.csv", run); !err.empty()) return fail(kExitRunError, err);
+  if (std::string err = write_json(dir + "/summary.json", doc); !err.empty()) return fail(kExitRunError, err);
+  if (summary) *summary = doc;
+  if (run.rejected_steps > 0)
+    std::cerr << "quv-sim: warning: the controller rejected " << run.rejected_steps
+              << " control steps (zero output); see the flags column of trajectory.csv\n";
+  if (plots)
+    if (std::string err = run_plot_script("plot_run.py", "'" + dir + "'"); !err.empty()) return fail(kExitRunError, err);
+  std::cout << "wrote " << dir << "/trajectory.csv, summary.json" << (plots ? " and plots" : "") << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quv-sim: closed-loop simulation of the quadrotor underwater vehicle (NITSMC and BSC)"};
+  app.require_subcommand(1);
+
+  CommonOptions run_opt;
+  std::string controller = "nitsmc";
+  auto* run_cmd = app.add_subcommand("run", "run one scenario with one controller");
+  add_common(run_cmd, run_opt, false);
+  run_cmd->add_option("--controller", controller, "nitsmc | bsc")->capture_default_str();
+  run_cmd->add_option("--out", run_opt.out_dir, "output folder (default out/<scenario>-<controller>)");
+
+  CommonOptions cmp_opt;
+  auto* cmp_cmd = app.add_subcommand("compare", "run NITSMC and BSC on one scenario; one plot and table");
+  add_common(cmp_cmd, cmp_opt, false);
+  cmp_cmd->add_option("--out", cmp_opt.out_dir, "output folder (default out/compare-<scenario>)");
+
+  std::string inputs, x0_text, replay_out;
+  double replay_dt = 0.01;
+  std::string replay_params;
+  auto* rep_cmd = app.add_subcommand("replay", "drive the plant open-loop from a CSV of t,U1,U2,U3");
+  rep_cmd->add_option("--inputs", inputs, "CSV with a header naming t,U1,U2,U3")->required();
+  rep_cmd->add_option("--x0", x0_text, "initial state xi,eta,zeta,phi,theta,u,v,w,p,q")->required();
+  rep_cmd->add_option("--dt", replay_dt, "integration step, s")->capture_default_str();
+  rep_cmd->add_option("--params", replay_params, "parameter file (its plant section is used)");
+  rep_cmd->add_option("--out", replay_out, "output folder")->required();
+
+  auto* par_cmd = app.add_subcommand("params", "print the default parameter file");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return fail(kExitBadInput, e.what());
+  }
+
+  if (*par_cmd) {
+    std::cout << params_to_json(SimParams{}).dump(2) << "\n";
+    return 0;
+  }
+
+  if (*run_cmd) {
+    RunConfig cfg;
+    SimParams params;
+    if (std::string err = prepare(run_opt, controller, cfg, params); !err.empty()) return fail(kExitBadInput, err);
+    const std::string dir = run_opt.out_dir.empty() ? "out/" + run_opt.scenario + "-" + controller : run_opt.out_dir;
+    return run_into(cfg, params, dir, !run_opt.no_plots, nullptr);
+  }
+
+  if (*cmp_cmd) {
+    RunConfig cfg;
+    SimParams params;
+    if (std::string err = prepare(cmp_opt, "nitsmc", cfg, params); !err.empty()) return fail(kExitBadInput, err);
+    const std::string dir = cmp_opt.out_dir.empty() ? "out/compare-" + cmp_opt.scenario : cmp_opt.out_dir;
+    nlohmann::json table = nlohmann::json::array();
+    for (ControllerKind k : {ControllerKind::Nitsmc, ControllerKind::Bsc}) {
+      cfg.controller = k;
+      nlohmann::json summary;
+      if (int rc = run_into(cfg, params, dir + "/" + controller_name(k), !cmp_opt.no_plots, &summary); rc != 0) return rc;
+      table.push_back(summary);
+    }
+    if (std::string err = write_json(dir + "/comparison.json", table); !err.empty()) return fail(kExitRunError, err);
+    if (std::string err = write_text(dir + "/comparison.md", comparison_markdown(table)); !err.empty())
+      return fail(kExitRunError, err);
+    if (!cmp_opt.no_plots)
+      if (std::string err = run_plot_script("plot_compare.py", "'" + dir + "'"); !err.empty())
+        return fail(kExitRunError, err);
+    std::cout << "wrote " << dir << "/comparison.md" << (cmp_opt.no_plots ? "" : " and comparison.png") << "\n";
+    return 0;
+  }
+
+  // replay
+  SimParams params;
+  if (!replay_params.empty())
+    if (std::string err = load_params_file(replay_params, params); !err.empty()) return fail(kExitBadInput, err);
+  if (!std::isfinite(replay_dt) || replay_dt <= 0) return fail(kExitBadInput, "dt must be a positive number of seconds");
+  NavState<double> x0{};
+  if (std::string err = parse_initial_state(x0_text, x0); !err.empty()) return fail(kExitBadInput, err);
+  std::vector<InputRow> rows;
+  if (std::string err = read_input_csv(inputs, rows); !err.empty()) return fail(kExitBadInput, err);
+  if ((rows.back().t_s - rows.front().t_s) / replay_dt > 2e9) return fail(kExitBadInput, "the inputs span too many steps of dt");
+  if (std::string err = make_dir(replay_out); !err.empty()) return fail(kExitRunError, err);
+  const Plant plant(params.plant, /*hold_yaw=*/true);
+  const std::string path = replay_out + "/trajectory.csv";
+  if (std::string err = write_replay_csv(path, replay_inputs(plant, x0, rows, replay_dt)); !err.empty())
+    return fail(kExitRunError, err);
+  std::cout << "wrote " << path << "\n";
+  return 0;
+}

@@ -1,0 +1,214 @@
+#include "quv/sim/params_json.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+namespace quv::sim {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A rule a number must satisfy, with the words for the error message.
+struct Rule {
+  std::function<bool(double)> ok;
+  const char* must_be;
+};
+const Rule kAny{[](double) { return true; }, "a number"};
+const Rule kPositive{[](double x) { return x > 0; }, "positive"};
+const Rule kNegative{[](double x) { return x < 0; }, "negative"};
+const Rule kNonPositive{[](double x) { return x <= 0; }, "zero or negative"};
+const Rule kNonNegative{[](double x) { return x >= 0; }, "zero or positive"};
+
+struct Field {
+  const char* key;
+  double* target;
+  Rule rule;
+  bool nullable_inf = false;  // null (or absent) means +inf: "no limit"
+};
+
+// Reads `obj`'s keys into the fields; rejects keys not listed. `where` is the path for messages.
+std::string read_object(const json& obj, const std::string& where, const std::vector<Field>& fields,
+                        const std::vector<std::pair<const char*, std::function<std::string(const json&)>>>& nested = {}) {
+  if (!obj.is_object()) return where + " must be an object";
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    const std::string path = where.empty() ? it.key() : where + "." + it.key();
+    bool known = false;
+    for (const Field& f : fields) {
+      if (it.key() != f.key) continue;
+      known = true;
+      if (it->is_null() && f.nullable_inf) {
+        *f.target = kInf;
+      } else if (!it->is_number()) {
+        return path + " must be a number" + (f.nullable_inf ? " or null (no limit)" : "");
+      } else {
+        const double v = it->get<double>();
+        if (!std::isfinite(v)) return path + " must be finite";
+        if (!f.rule.ok(v)) {
+          std::ostringstream s;
+          s << path << " must be " << f.rule.must_be << " (got " << v << ")";
+          return s.str();
+        }
+        *f.target = v;
+      }
+    }
+    for (const auto& [key, reader] : nested) {
+      if (it.key() != key) continue;
+      known = true;
+      if (std::string err = reader(*it); !err.empty()) return err;
+    }
+    if (!known) return "unknown key " + path;
+  }
+  return "";
+}
+
+std::vector<Field> vehicle_fields(VehicleParams<double>& v) {
+  return {{"m", &v.m, kPositive},           {"W", &v.W, kPositive},           {"B", &v.B, kPositive},
+          {"z_B", &v.z_B, kAny},            {"I_x", &v.I_x, kPositive},       {"I_y", &v.I_y, kPositive},
+          {"I_z", &v.I_z, kPositive},       {"X_udot", &v.X_udot, kNonPositive}, {"Y_vdot", &v.Y_vdot, kNonPositive},
+          {"Z_wdot", &v.Z_wdot, kNonPositive}, {"K_pdot", &v.K_pdot, kNonPositive}, {"M_qdot", &v.M_qdot, kNonPositive},
+          {"N_rdot", &v.N_rdot, kNonPositive}, {"X_u", &v.X_u, kNegative},     {"Y_v", &v.Y_v, kNegative},
+          {"Z_w", &v.Z_w, kNegative},       {"K_p", &v.K_p, kNegative},       {"M_q", &v.M_q, kNegative},
+          {"N_r", &v.N_r, kNegative}};
+}
+
+std::vector<Field> limit_fields(Wrench<double>& w) {
+  return {{"U1_N", &w.U1, kPositive, true}, {"U2_Nm", &w.U2, kPositive, true}, {"U3_Nm", &w.U3, kPositive, true}};
+}
+
+bool is_odd_integer(double x) { return x >= 1 && std::floor(x) == x && std::fmod(x, 2.0) == 1.0; }
+
+std::string check_nitsmc(const NitsmcChannelGains<double>& g, const std::string& where) {
+  if (!is_odd_integer(g.a) || !is_odd_integer(g.b)) return where + ": a and b must be positive odd integers";
+  const double r = g.a / g.b;
+  if (!(r > 1.0 && r < 2.0)) return where + ": a/b must lie strictly between 1 and 2 (eq. 26)";
+  return "";
+}
+
+const char* const kChannels[3] = {"w", "p", "q"};
+
+json vehicle_json(const VehicleParams<double>& v) {
+  return {{"m", v.m},           {"W", v.W},           {"B", v.B},           {"z_B", v.z_B},
+          {"I_x", v.I_x},       {"I_y", v.I_y},       {"I_z", v.I_z},       {"X_udot", v.X_udot},
+          {"Y_vdot", v.Y_vdot}, {"Z_wdot", v.Z_wdot}, {"K_pdot", v.K_pdot}, {"M_qdot", v.M_qdot},
+          {"N_rdot", v.N_rdot}, {"X_u", v.X_u},       {"Y_v", v.Y_v},       {"Z_w", v.Z_w},
+          {"K_p", v.K_p},       {"M_q", v.M_q},       {"N_r", v.N_r}};
+}
+
+json limit_value(double x) { return std::isinf(x) ? json(nullptr) : json(x); }
+json limit_json(const Wrench<double>& w) {
+  return {{"U1_N", limit_value(w.U1)}, {"U2_Nm", limit_value(w.U2)}, {"U3_Nm", limit_value(w.U3)}};
+}
+
+}  // namespace
+
+std::string apply_params(const json& doc, SimParams& out) {
+  SimParams p = out;
+  ControllerConfig<double>& c = p.controller;
+  const auto vehicle_reader = [](VehicleParams<double>& v, const std::string& where) {
+    return [&v, where](const json& j) { return read_object(j, where, vehicle_fields(v)); };
+  };
+  const auto nitsmc_reader = [&](const json& j) {
+    std::vector<std::pair<const char*, std::function<std::string(const json&)>>> per_channel;
+    for (int i = 0; i < 3; ++i) {
+      per_channel.push_back({kChannels[i], [&p, i](const json& cj) {
+                               NitsmcChannelGains<double>& g = p.nitsmc.ch[i];
+                               const std::string where = std::string("controller.nitsmc.") + kChannels[i];
+                               std::string err = read_object(cj, where,
+                                                             {{"beta", &g.beta, kPositive},
+                                                              {"a", &g.a, kPositive},
+                                                              {"b", &g.b, kPositive},
+                                                              {"h", &g.h, kNonNegative},
+                                                              {"boundary", &g.boundary, kPositive}});
+                               return err.empty() ? check_nitsmc(g, where) : err;
+                             }});
+    }
+    return read_object(j, "controller.nitsmc", {}, per_channel);
+  };
+  const auto controller_reader = [&](const json& j) {
+    return read_object(
+        j, "controller",
+        {{"filter_tau_s", &c.filter_tau_s, kPositive},
+         {"max_attitude_rad", &c.max_attitude, Rule{[](double x) { return x > 0 && x < M_PI / 2; }, "in (0, pi/2)"}},
+         {"min_planar_speed_m_s", &c.reference.min_planar_speed, kPositive},
+         {"max_tilt_rad", &c.reference.max_tilt, Rule{[](double x) { return x > 0 && x < M_PI / 2; }, "in (0, pi/2)"}}},
+        {{"model", vehicle_reader(c.model, "controller.model")},
+         {"outer",
+          [&](const json& oj) {
+            return read_object(oj, "controller.outer",
+                               {{"k1", &c.outer.k1, kPositive},
+                                {"k2", &c.outer.k2, kPositive},
+                                {"k3", &c.outer.k3, kPositive},
+                                {"max_travel_speed_m_s", &c.outer.max_travel_speed, kPositive, true}});
+          }},
+         {"nitsmc", nitsmc_reader},
+         {"bsc",
+          [&](const json& bj) {
+            return read_object(bj, "controller.bsc",
+                               {{"c_w", &p.bsc.c[0], kPositive}, {"c_p", &p.bsc.c[1], kPositive},
+                                {"c_q", &p.bsc.c[2], kPositive}});
+          }},
+         {"output_limit", [&](const json& lj) { return read_object(lj, "controller.output_limit", limit_fields(c.output_limit)); }}});
+  };
+  const std::string err = read_object(
+      doc, "", {},
+      {{"plant", vehicle_reader(p.plant, "plant")},
+       {"controller", controller_reader},
+       {"actuators",
+        [&](const json& aj) {
+          return read_object(aj, "actuators", {},
+                             {{"limit", [&](const json& lj) {
+                                 return read_object(lj, "actuators.limit", limit_fields(p.actuator_limit));
+                               }}});
+        }},
+       {"comment", [](const json&) { return std::string(); }}});
+  if (!err.empty()) return err == " must be an object" ? "the parameter file must hold a JSON object" : err;
+  out = p;
+  return "";
+}
+
+std::string load_params_file(const std::string& path, SimParams& params) {
+  std::ifstream in(path);
+  if (!in) return "cannot open parameter file " + path;
+  json doc;
+  try {
+    doc = json::parse(in, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    return "parameter file " + path + " is not valid JSON: " + e.what();
+  }
+  std::string err = apply_params(doc, params);
+  return err.empty() ? "" : "parameter file " + path + ": " + err;
+}
+
+json params_to_json(const SimParams& p) {
+  const ControllerConfig<double>& c = p.controller;
+  json nitsmc;
+  for (int i = 0; i < 3; ++i) {
+    const auto& g = p.nitsmc.ch[i];
+    nitsmc[kChannels[i]] = {{"beta", g.beta}, {"a", g.a}, {"b", g.b}, {"h", g.h}, {"boundary", g.boundary}};
+  }
+  return {{"plant", vehicle_json(p.plant)},
+          {"controller",
+           {{"model", vehicle_json(c.model)},
+            {"outer",
+             {{"k1", c.outer.k1},
+              {"k2", c.outer.k2},
+              {"k3", c.outer.k3},
+              {"max_travel_speed_m_s", limit_value(c.outer.max_travel_speed)}}},
+            {"nitsmc", nitsmc},
+            {"bsc", {{"c_w", p.bsc.c[0]}, {"c_p", p.bsc.c[1]}, {"c_q", p.bsc.c[2]}}},
+            {"filter_tau_s", c.filter_tau_s},
+            {"output_limit", limit_json(c.output_limit)},
+            {"max_attitude_rad", c.max_attitude},
+            {"min_planar_speed_m_s", c.reference.min_planar_speed},
+            {"max_tilt_rad", c.reference.max_tilt}}},
+          {"actuators", {{"limit", limit_json(p.actuator_limit)}}}};
+}
+
+}  // namespace quv::sim
