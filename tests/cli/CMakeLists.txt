@@ -1,1 +1,6 @@
-# tests/cli: registered with quv_test(<name> <label> <sources...>)
+# The command line as a user meets it: bad input gives a one-line error and a nonzero exit.
+add_test(NAME cli.quv_sim_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quv_sim_bad_input.sh $<TARGET_FILE:quv-sim>)
+add_test(NAME cli.quv_sim_outputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quv_sim_outputs.sh $<TARGET_FILE:quv-sim>)
+set_tests_properties(cli.quv_sim_bad_input cli.quv_sim_outputs PROPERTIES LABELS cli)

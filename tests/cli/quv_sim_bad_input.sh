@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Each bad input must give exit status 2 and exactly one line on stderr that names the problem.
+set -u
+sim=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+
+expect_error() {  # expect_error "<words the message must contain>" args...
+  local want=$1
+  shift
+  local err rc
+  err=$("$sim" "$@" --out "$work/out" 2>&1 >/dev/null)
+  rc=$?
+  local lines
+  lines=$(printf '%s\n' "$err" | grep -c .)
+  if [ "$rc" -ne 2 ] || [ "$lines" -ne 1 ] || ! grep -qF -- "$want" <<<"$err"; then
+    echo "FAIL: quv-sim $* -> rc=$rc, stderr: $err (wanted rc 2, one line containing '$want')"
+    failures=$((failures + 1))
+  else
+    echo "ok: $want"
+  fi
+}
+
+expect_error "unknown scenario 'spiral'" run --scenario spiral --no-plots
+expect_error "unknown controller 'pid'" run --scenario helix --controller pid --no-plots
+expect_error "dt must be a positive number" run --scenario helix --dt 0 --no-plots
+expect_error "dt must be a positive number" run --scenario helix --dt -0.01 --no-plots
+expect_error "dt must be a positive number" run --scenario helix --dt nan --no-plots
+expect_error "duration must be a positive number" run --scenario helix --duration inf --no-plots
+expect_error "duration must be a positive number" run --scenario helix --duration -5 --no-plots
+expect_error "shorter than one control period" run --scenario helix --duration 0.001 --no-plots
+expect_error "not a whole number of plant steps" run --scenario helix --dt 0.003 --no-plots
+expect_error "control rate must be a positive number" run --scenario helix --control-hz 0 --no-plots
+expect_error "plant steps" run --scenario helix --dt 1e-9 --duration 1e6 --no-plots
+expect_error "cannot open parameter file" run --scenario helix --params "$work/missing.json" --no-plots
+
+printf '{"controller": {"outer": {"k1": 1.0,}}}' >"$work/malformed.json"
+expect_error "is not valid JSON" run --scenario helix --params "$work/malformed.json" --no-plots
+printf '{"controller": {"outer": {"kk1": 1.0}}}' >"$work/typo.json"
+expect_error "unknown key controller.outer.kk1" run --scenario helix --params "$work/typo.json" --no-plots
+printf '{"plant": {"m": -3}}' >"$work/negative.json"
+expect_error "plant.m must be positive" run --scenario helix --params "$work/negative.json" --no-plots
+printf '{"controller": {"nitsmc": {"w": {"a": 4, "b": 3}}}}' >"$work/even.json"
+expect_error "odd integers" run --scenario helix --params "$work/even.json" --no-plots
+printf '{"controller": {"outer": {"k2": "fast"}}}' >"$work/string.json"
+expect_error "controller.outer.k2 must be a number" run --scenario helix --params "$work/string.json" --no-plots
+printf '[1, 2]' >"$work/array.json"
+expect_error "must hold a JSON object" run --scenario helix --params "$work/array.json" --no-plots
+
+printf 't,U1,U2,U3\n0,1,0,0\n0.01,nan,0,0\n' >"$work/nan.csv"
+expect_error "line 3: column U1 is not a finite number" replay --inputs "$work/nan.csv" --x0 0,0,0,0,0,0,0,0,0,0
+printf 't,U1,U2,U3\n0,1,0,0\n0,1,0,0\n' >"$work/still.csv"
+expect_error "does not increase" replay --inputs "$work/still.csv" --x0 0,0,0,0,0,0,0,0,0,0
+printf 'time,U1,U2,U3\n0,1,0,0\n' >"$work/header.csv"
+expect_error "header has no column t" replay --inputs "$work/header.csv" --x0 0,0,0,0,0,0,0,0,0,0
+printf 't,U1,U2,U3\n0,1,0,0\n1,1,0,0\n' >"$work/ok.csv"
+expect_error "--x0 needs 10" replay --inputs "$work/ok.csv" --x0 0,0,0
+expect_error "--x0 element 2" replay --inputs "$work/ok.csv" --x0 0,x,0,0,0,0,0,0,0,0
+expect_error "cannot open input file" replay --inputs "$work/none.csv" --x0 0,0,0,0,0,0,0,0,0,0
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures bad-input case(s) failed"
+  exit 1
+fi
+echo "all bad-input cases gave a one-line error and exit status 2"
