@@ -10,6 +10,7 @@
 
 #include "plots.hpp"
 #include "quv/sim/metrics.hpp"
+#include "quv/sim/paper_report.hpp"
 #include "quv/sim/params_json.hpp"
 #include "quv/sim/replay.hpp"
 #include "quv/sim/run_output.hpp"
@@ -96,6 +97,24 @@ int run_into(const RunConfig& cfg, const SimParams& params, const std::string& d
   return 0;
 }
 
+// Both controllers on one scenario into dir/nitsmc, dir/bsc, plus dir/comparison.{json,md,png}.
+int compare_into(RunConfig cfg, const SimParams& params, const std::string& dir, bool plots, nlohmann::json& table) {
+  table = nlohmann::json::array();
+  for (ControllerKind k : {ControllerKind::Nitsmc, ControllerKind::Bsc}) {
+    cfg.controller = k;
+    nlohmann::json summary;
+    if (int rc = run_into(cfg, params, dir + "/" + controller_name(k), plots, &summary); rc != 0) return rc;
+    table.push_back(summary);
+  }
+  if (std::string err = write_json(dir + "/comparison.json", table); !err.empty()) return fail(kExitRunError, err);
+  if (std::string err = write_text(dir + "/comparison.md", comparison_markdown(table)); !err.empty())
+    return fail(kExitRunError, err);
+  if (plots)
+    if (std::string err = run_plot_script("plot_compare.py", "'" + dir + "'"); !err.empty()) return fail(kExitRunError, err);
+  std::cout << "wrote " << dir << "/comparison.md" << (plots ? " and comparison.png" : "") << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -124,6 +143,13 @@ int main(int argc, char** argv) {
   rep_cmd->add_option("--params", replay_params, "parameter file (its plant section is used)");
   rep_cmd->add_option("--out", replay_out, "output folder")->required();
 
+  std::string paper_out = "out/paper";
+  bool paper_no_plots = false;
+  auto* paper_cmd = app.add_subcommand(
+      "paper", "the main job: all three scenarios, both controllers, exact and mismatched model; plots and summary.md");
+  paper_cmd->add_option("--out", paper_out, "output folder")->capture_default_str();
+  paper_cmd->add_flag("--no-plots", paper_no_plots, "write the CSV, JSON and Markdown only");
+
   auto* par_cmd = app.add_subcommand("params", "print the default parameter file");
 
   try {
@@ -151,20 +177,30 @@ int main(int argc, char** argv) {
     SimParams params;
     if (std::string err = prepare(cmp_opt, "nitsmc", cfg, params); !err.empty()) return fail(kExitBadInput, err);
     const std::string dir = cmp_opt.out_dir.empty() ? "out/compare-" + cmp_opt.scenario : cmp_opt.out_dir;
-    nlohmann::json table = nlohmann::json::array();
-    for (ControllerKind k : {ControllerKind::Nitsmc, ControllerKind::Bsc}) {
-      cfg.controller = k;
-      nlohmann::json summary;
-      if (int rc = run_into(cfg, params, dir + "/" + controller_name(k), !cmp_opt.no_plots, &summary); rc != 0) return rc;
-      table.push_back(summary);
+    nlohmann::json table;
+    return compare_into(cfg, params, dir, !cmp_opt.no_plots, table);
+  }
+
+  if (*paper_cmd) {
+    if (std::string err = make_dir(paper_out); !err.empty()) return fail(kExitRunError, err);
+    nlohmann::json exact = nlohmann::json::array(), mismatch = nlohmann::json::array();
+    for (ScenarioKind k : {ScenarioKind::Helix, ScenarioKind::Aggressive, ScenarioKind::Depth}) {
+      RunConfig cfg;
+      cfg.scenario = k;
+      cfg.dt_s = 0.01;
+      SimParams params;
+      for (bool wrong_model : {false, true}) {
+        if (wrong_model) params.controller.model = mismatched_model(params.plant);
+        const std::string dir = paper_out + "/" + (wrong_model ? "mismatch-" : "") + scenario_name(k);
+        nlohmann::json table;
+        if (int rc = compare_into(cfg, params, dir, !paper_no_plots, table); rc != 0) return rc;
+        for (const auto& s : table) (wrong_model ? mismatch : exact).push_back(s);
+      }
     }
-    if (std::string err = write_json(dir + "/comparison.json", table); !err.empty()) return fail(kExitRunError, err);
-    if (std::string err = write_text(dir + "/comparison.md", comparison_markdown(table)); !err.empty())
+    const std::string path = paper_out + "/summary.md";
+    if (std::string err = write_text(path, paper_report_markdown(exact, mismatch)); !err.empty())
       return fail(kExitRunError, err);
-    if (!cmp_opt.no_plots)
-      if (std::string err = run_plot_script("plot_compare.py", "'" + dir + "'"); !err.empty())
-        return fail(kExitRunError, err);
-    std::cout << "wrote " << dir << "/comparison.md" << (cmp_opt.no_plots ? "" : " and comparison.png") << "\n";
+    std::cout << "wrote " << path << "\n";
     return 0;
   }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "quv/sim/metrics.hpp"
+#include "quv/sim/paper_report.hpp"
 #include "quv/sim/params_json.hpp"
 #include "quv/sim/simulation.hpp"
 
@@ -38,6 +39,12 @@ TEST(ModelMismatch, ParameterFileScalesAddedMassAndDampingAndWeight) {
   for (const auto& pair : scaled) EXPECT_NEAR(pair[0], 0.8 * pair[1], 1e-12);
   EXPECT_NEAR(c.W, 1.02 * 30.48 * 9.81, 1e-9);
   EXPECT_EQ(p.plant.Z_wdot, t.Z_wdot);  // the plant keeps the true values
+  // quv-sim paper builds the same model in code.
+  const VehicleParams<double> m = mismatched_model(t);
+  EXPECT_NEAR(m.Z_w, c.Z_w, 1e-12);
+  EXPECT_NEAR(m.K_pdot, c.K_pdot, 1e-12);
+  EXPECT_NEAR(m.W, c.W, 1e-9);
+  EXPECT_EQ(m.m, t.m);
 }
 
 TEST(ModelMismatch, NitsmcHoldsTheSwayErrorBetterThanBsc) {

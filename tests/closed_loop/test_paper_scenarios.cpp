@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "paper_figures.hpp"
 #include "quv/sim/metrics.hpp"
+#include "quv/sim/paper_figures.hpp"
 #include "quv/sim/simulation.hpp"
 
 namespace quv::sim {
