@@ -39,6 +39,9 @@ RunSummary summarize(ScenarioKind scenario, const RunResult& run) {
   sum.phi_range = sum.theta_range = empty_range();
   std::array<double, 3> sq{0, 0, 0};
   long n_steady = 0;
+  std::array<double, 3> dU{0, 0, 0};
+  long n_dU = 0;
+  const Sample* prev = nullptr;
   double last_eta_out = 0.0;
   for (const Sample& s : run.samples) {
     const double e[3] = {s.nav.xi - s.ref.pos[0], s.nav.eta - s.ref.pos[1], s.nav.zeta - s.ref.pos[2]};
@@ -49,6 +52,13 @@ RunSummary summarize(ScenarioKind scenario, const RunResult& run) {
       }
       ++n_steady;
     }
+    if (prev && s.t_s >= kSteadyFrom_s) {
+      dU[0] += std::fabs(s.U.U1 - prev->U.U1);
+      dU[1] += std::fabs(s.U.U2 - prev->U.U2);
+      dU[2] += std::fabs(s.U.U3 - prev->U.U3);
+      ++n_dU;
+    }
+    prev = &s;
     if (std::fabs(e[1]) > kConvergedBand_m) last_eta_out = s.t_s;
     widen(sum.phi_range, s.nav.phi);
     widen(sum.theta_range, s.nav.theta);
@@ -58,6 +68,7 @@ RunSummary summarize(ScenarioKind scenario, const RunResult& run) {
   }
   for (int i = 0; i < 3; ++i) {
     sum.rms_after_100s[i] = n_steady ? std::sqrt(sq[i] / n_steady) : kNaN;
+    sum.mean_abs_dU_after_100s[i] = n_dU ? dU[i] / n_dU : kNaN;
     if (!n_steady) sum.error_band_after_100s[i] = {kNaN, kNaN};
   }
   const bool converged = !run.samples.empty() && last_eta_out < run.samples.back().t_s;

@@ -49,6 +49,9 @@ json summary_to_json(const RunConfig& cfg, const RunSummary& s) {
               {"phi_range", range(s.phi_range)},
               {"theta_range", range(s.theta_range)},
               {"peak_abs_U", json::array({number(s.peak_abs_U[0]), number(s.peak_abs_U[1]), number(s.peak_abs_U[2])})},
+              {"mean_abs_dU_per_step_after_100s",
+               json::array({number(s.mean_abs_dU_after_100s[0]), number(s.mean_abs_dU_after_100s[1]),
+                            number(s.mean_abs_dU_after_100s[2])})},
               {"rejected_control_steps", s.rejected_steps}};
   if (cfg.scenario == ScenarioKind::Depth) {
     json st = json::array();
@@ -96,6 +99,8 @@ std::string comparison_markdown(const json& summaries) {
   row("phi range [rad]", [](const json& s) { return fmt(s["phi_range"]); });
   row("theta range [rad]", [](const json& s) { return fmt(s["theta_range"]); });
   row("peak abs U1, U2, U3", [](const json& s) { return fmt(s["peak_abs_U"], "%.1f"); });
+  row("mean abs change of U1, U2, U3 per step after 100 s (chattering)",
+      [](const json& s) { return fmt(s["mean_abs_dU_per_step_after_100s"], "%.4f"); });
   if (!summaries.empty() && summaries[0].contains("settling_s"))
     row("settling per step, 2 % [s]", [](const json& s) { return fmt(s["settling_s"], "%.2f"); });
   return md;

@@ -18,6 +18,7 @@ struct RunSummary {
   double eta_convergence_s;  // from then on |η_e| <= kConvergedBand_m; NaN if never
   Range phi_range, theta_range;                // rad, whole run
   std::array<double, 3> peak_abs_U;            // whole run
+  std::array<double, 3> mean_abs_dU_after_100s;  // mean |U(k) - U(k-1)| per control step: chattering
   std::vector<double> settling_s;              // depth only: per step, 2 % band; NaN if it never settles
   unsigned rejected_steps;
 };
