@@ -1,1 +1,7 @@
-# tests/sim_host: registered with quv_test(<name> <label> <sources...>)
+# tests/sim_host: the plant, RK4, scenarios and the closed-loop runner, each against an
+# independent expectation (hand-written equations, closed forms, finite differences).
+quv_test(test_sim_host unit
+  test_plant.cpp
+  test_scenario.cpp
+  test_simulation.cpp
+)
