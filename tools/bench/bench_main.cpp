@@ -1,0 +1,163 @@
+// quv-bench: how long one control step, one plant step and a whole scenario run take on the host.
+//
+//   build/host/bin/quv-bench [--benchmark_filter=...]   (any Google Benchmark flag)
+//
+// The controller benchmarks replay a logged helix closed loop (state and reference change every
+// iteration, in the order the real loop sees them), so branch and cache behaviour are realistic.
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "quv/control/backstepping.hpp"
+#include "quv/control/controller.hpp"
+#include "quv/control/nitsmc.hpp"
+#include "quv/control/paper_defaults.hpp"
+#include "quv/sim/plant.hpp"
+#include "quv/sim/rk4.hpp"
+#include "quv/sim/simulation.hpp"
+
+namespace {
+
+using namespace quv;
+using namespace quv::sim;
+
+constexpr double kControlDt_s = 0.01;  // 100 Hz
+constexpr double kPlantDt_s = 0.001;
+
+// A helix closed loop, 60 s at 100 Hz: 6001 (state, reference, U) triples.
+const RunResult& helix_log() {
+  static const RunResult log = [] {
+    RunConfig cfg;
+    cfg.scenario = ScenarioKind::Helix;
+    cfg.duration_s = 60.0;
+    return run_closed_loop(cfg, SimParams{});
+  }();
+  return log;
+}
+
+template <class T> NavState<T> cast_nav(const NavState<double>& n) {
+  return {T(n.xi), T(n.eta), T(n.zeta), T(n.phi), T(n.theta), T(n.u), T(n.v), T(n.w), T(n.p), T(n.q)};
+}
+template <class T> TrajectoryPoint<T> cast_ref(const TrajectoryPoint<double>& r) {
+  TrajectoryPoint<T> o{};
+  for (int i = 0; i < 3; ++i) {
+    o.pos[i] = T(r.pos[i]);
+    o.vel[i] = T(r.vel[i]);
+    o.acc[i] = T(r.acc[i]);
+  }
+  return o;
+}
+
+template <class T> ControllerConfig<T> cast_config(const ControllerConfig<double>& c) {
+  ControllerConfig<T> o{};
+  o.model = c.model.template cast<T>();
+  o.outer = {T(c.outer.k1), T(c.outer.k2), T(c.outer.k3), T(c.outer.max_travel_speed)};
+  o.reference = {T(c.reference.min_planar_speed), T(c.reference.max_tilt)};
+  o.filter_tau_s = T(c.filter_tau_s);
+  o.output_limit = {T(c.output_limit.U1), T(c.output_limit.U2), T(c.output_limit.U3)};
+  o.max_attitude = T(c.max_attitude);
+  return o;
+}
+
+template <class T> NitsmcGains<T> cast_gains(const NitsmcGains<double>& g) {
+  NitsmcGains<T> o{};
+  for (int i = 0; i < 3; ++i)
+    o.ch[i] = {T(g.ch[i].beta), T(g.ch[i].a), T(g.ch[i].b), T(g.ch[i].h), T(g.ch[i].boundary)};
+  return o;
+}
+
+template <class T> struct Replay {
+  std::vector<NavState<T>> nav;
+  std::vector<TrajectoryPoint<T>> ref;
+  Replay() {
+    for (const Sample& s : helix_log().samples) {
+      nav.push_back(cast_nav<T>(s.nav));
+      ref.push_back(cast_ref<T>(s.ref));
+    }
+  }
+};
+
+template <class T, class Controller> void run_controller(benchmark::State& state, Controller& ctl) {
+  static const Replay<T> replay;
+  const size_t n = replay.nav.size();
+  size_t i = 0;
+  for (auto _ : state) {
+    ControlOutput<T> out = ctl.step(replay.nav[i], replay.ref[i], T(kControlDt_s));
+    benchmark::DoNotOptimize(out);
+    ctl.report_achieved(out.U);
+    if (++i == n) {
+      i = 0;
+      ctl.reset();  // the log starts again at t = 0
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_ControlStep_Nitsmc_double(benchmark::State& state) {
+  TrackingController<double, NitsmcInnerLoop<double>> ctl(default_controller_config(), default_nitsmc_gains());
+  run_controller<double>(state, ctl);
+}
+BENCHMARK(BM_ControlStep_Nitsmc_double);
+
+void BM_ControlStep_Nitsmc_float(benchmark::State& state) {
+  TrackingController<float, NitsmcInnerLoop<float>> ctl(cast_config<float>(default_controller_config()),
+                                                       cast_gains<float>(default_nitsmc_gains()));
+  run_controller<float>(state, ctl);
+}
+BENCHMARK(BM_ControlStep_Nitsmc_float);
+
+void BM_ControlStep_Bsc_double(benchmark::State& state) {
+  TrackingController<double, BacksteppingInnerLoop<double>> ctl(default_controller_config(), default_bsc_gains());
+  run_controller<double>(state, ctl);
+}
+BENCHMARK(BM_ControlStep_Bsc_double);
+
+// One RK4 step (four Plant::derivative calls) at dt = 1 ms. Every 1000 steps the state and the held
+// wrench are reloaded from the helix log so the state never decays towards denormals.
+void BM_PlantRk4Step(benchmark::State& state) {
+  const std::vector<Sample>& log = helix_log().samples;
+  const Plant plant(paper_vehicle(), /*hold_yaw=*/true);
+  size_t k = 0;
+  Vec12 x = PlantState::from_nav(log[k].nav).x;
+  Vec6 tau = wrench_to_tau(log[k].U);
+  int steps = 0;
+  for (auto _ : state) {
+    x = rk4_step([&](const Vec12& y) { return plant.derivative(y, tau); }, x, kPlantDt_s);
+    benchmark::DoNotOptimize(x.data());
+    benchmark::ClobberMemory();
+    if (++steps == 1000) {
+      steps = 0;
+      k = (k + 1) % log.size();
+      x = PlantState::from_nav(log[k].nav).x;
+      tau = wrench_to_tau(log[k].U);
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlantRk4Step);
+
+// A whole 800 s helix run with the default SimParams, NITSMC, control at 100 Hz.
+void BM_HelixRun800s(benchmark::State& state, double dt_s) {
+  RunConfig cfg;
+  cfg.scenario = ScenarioKind::Helix;
+  cfg.controller = ControllerKind::Nitsmc;
+  cfg.duration_s = 800.0;
+  cfg.dt_s = dt_s;
+  cfg.control_hz = 100.0;
+  if (const std::string why = validate(cfg); !why.empty()) {
+    state.SkipWithError(why.c_str());
+    return;
+  }
+  const SimParams params;
+  for (auto _ : state) {
+    RunResult r = run_closed_loop(cfg, params);
+    benchmark::DoNotOptimize(r.samples.data());
+  }
+}
+BENCHMARK_CAPTURE(BM_HelixRun800s, dt_0_01s, 0.01)->Iterations(5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_HelixRun800s, dt_0_001s, 0.001)->Iterations(3)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
