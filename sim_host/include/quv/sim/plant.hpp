@@ -44,7 +44,8 @@ class Plant {
 /// τ = [0, 0, U1, U2, U3, 0] (eq. 13).
 Vec6 wrench_to_tau(const Wrench<double>& U);
 
-/// 0.5 νᵀ M ν: with τ = 0 and neutral buoyancy it can only fall (damping is dissipative, C is skew).
+/// 0.5 νᵀ M ν. With τ = 0, W = B and z_B = 0 it can only fall (damping is dissipative, C is skew);
+/// with z_B ≠ 0 the buoyancy couple stores energy, and KE + B z_B (1 - cφ cθ) is what cannot rise.
 double kinetic_energy(const Plant& plant, const Vec12& x);
 
 }  // namespace quv::sim
