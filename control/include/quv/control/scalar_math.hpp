@@ -26,6 +26,8 @@ inline float pow(float x, float e) { return std::pow(x, e); }
 inline double pow(double x, double e) { return std::pow(x, e); }
 inline float exp(float x) { return std::exp(x); }
 inline double exp(double x) { return std::exp(x); }
+inline float tanh(float x) { return std::tanh(x); }
+inline double tanh(double x) { return std::tanh(x); }
 inline float abs(float x) { return std::fabs(x); }
 inline double abs(double x) { return std::fabs(x); }
 inline bool isfinite(float x) { return std::isfinite(x); }

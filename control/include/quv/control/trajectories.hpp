@@ -1,0 +1,63 @@
+#pragma once
+// The paper's reference trajectories with analytic first and second derivatives: eq. (39) helix,
+// eq. (40) aggressive curve, eq. (38) depth steps. They live in the control core because the
+// firmware flies them on board as built-in trajectories; the simulator uses the same code.
+#include "quv/control/scalar_math.hpp"
+#include "quv/control/state.hpp"
+
+namespace quv {
+
+enum class BuiltinTrajectory : unsigned char { Helix = 0, Aggressive = 1, Depth = 2 };
+
+namespace traj_detail {
+// A sin(ω t) and A cos(ω t) with their two derivatives, into slot i of a trajectory point.
+template <class T> void sine(TrajectoryPoint<T>& r, int i, T A, T w, T t) {
+  r.pos[i] = A * sm::sin(w * t);
+  r.vel[i] = A * w * sm::cos(w * t);
+  r.acc[i] = -A * w * w * sm::sin(w * t);
+}
+template <class T> void cosine(TrajectoryPoint<T>& r, int i, T A, T w, T t) {
+  r.pos[i] = A * sm::cos(w * t);
+  r.vel[i] = -A * w * sm::sin(w * t);
+  r.acc[i] = -A * w * w * sm::cos(w * t);
+}
+// A tanh(k (t - t0)) + c: derivative A k sech², second derivative -2 A k² tanh sech².
+template <class T> void tanh_step(TrajectoryPoint<T>& r, int i, T A, T k, T t0, T c, T t) {
+  const T th = sm::tanh(k * (t - t0));
+  const T sech2 = T(1) - th * th;
+  r.pos[i] = A * th + c;
+  r.vel[i] = A * k * sech2;
+  r.acc[i] = T(-2) * A * k * k * th * sech2;
+}
+}  // namespace traj_detail
+
+/// Desired position, velocity and acceleration at time t_s since the trajectory started.
+template <class T> TrajectoryPoint<T> builtin_trajectory(BuiltinTrajectory kind, T t) {
+  using namespace traj_detail;
+  TrajectoryPoint<T> r{};
+  switch (kind) {
+    case BuiltinTrajectory::Helix:
+      sine(r, 0, T(10), T(0.01), t);
+      cosine(r, 1, T(10), T(0.01), t);
+      r.pos[2] = T(0.3) * t;
+      r.vel[2] = T(0.3);
+      break;
+    case BuiltinTrajectory::Aggressive:
+      sine(r, 0, T(10), T(0.02), t);
+      cosine(r, 1, T(8), T(0.03), t);
+      r.pos[2] = T(0.3) * t;
+      r.vel[2] = T(0.3);
+      break;
+    case BuiltinTrajectory::Depth:
+      // Eq. (38) with "0 <= t <= 5 s" for the OCR's "0 <= 5s" (errata E16); ξ_d = η_d = 0; the
+      // last piece is held after 20 s.
+      if (t <= T(5)) tanh_step(r, 2, T(5), T(100), T(0), T(0), t);
+      else if (t <= T(10)) tanh_step(r, 2, T(5), T(100), T(5), T(5), t);
+      else if (t <= T(15)) tanh_step(r, 2, T(-15), T(100), T(10), T(10), t);
+      else tanh_step(r, 2, T(5), T(100), T(15), T(-5), t);
+      break;
+  }
+  return r;
+}
+
+}  // namespace quv
