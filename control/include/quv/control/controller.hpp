@@ -61,13 +61,18 @@ template <class T, class InnerLoop> class TrackingController {
 
   ControlOutput<T> step(const NavState<T>& x, const TrajectoryPoint<T>& ref, T dt_s) {
     ControlOutput<T> out{};
+    last_step_accepted_ = false;
     if (!(dt_s > T(0)) || !sm::isfinite(dt_s)) return rejected(out, kCtrlInvalidStep);
     if (!nav_state_valid(x, cfg_.max_attitude)) return rejected(out, kCtrlInvalidState);
     out.desired = desired_motion(ref, cfg_.reference);
     out.flags = out.desired.flags;
     if (!out.desired.usable()) return rejected(out, out.flags);
 
-    commit_pending();
+    // The step works on copies of the inner loop and the filters and keeps them only if it
+    // succeeds, so a rejected sample leaves no trace in the controller.
+    InnerLoop inner = inner_;
+    DerivativeFilter<T> filter[3] = {filter_[0], filter_[1], filter_[2]};
+    if (pending_valid_) inner.integrate(pending_e2_, pending_dt_s_, pending_windup().side);
     out.error = tracking_error(x, ref, out.desired);
     out.alpha = virtual_control(x, out.desired, out.error, cfg_.outer);
 
@@ -76,41 +81,46 @@ template <class T, class InnerLoop> class TrackingController {
     const T rate[3] = {x.w, x.p, x.q};
     for (int i = 0; i < 3; ++i) {
       in.e2[i] = rate[i] - alpha[i];
-      in.alpha_dot[i] = out.alpha_dot[i] = filter_[i].update(alpha[i], dt_s, cfg_.filter_tau_s);
+      in.alpha_dot[i] = out.alpha_dot[i] = filter[i].update(alpha[i], dt_s, cfg_.filter_tau_s);
     }
     in.error = out.error;
     in.phi = x.phi;
 
-    out.U_demand = wrench_for_accel(cfg_.model, x, inner_.accel_command(in));
-    if (!sm::isfinite(out.U_demand.U1) || !sm::isfinite(out.U_demand.U2) || !sm::isfinite(out.U_demand.U3)) {
-      pending_valid_ = false;
+    out.U_demand = wrench_for_accel(cfg_.model, x, inner.accel_command(in));
+    if (!sm::isfinite(out.U_demand.U1) || !sm::isfinite(out.U_demand.U2) || !sm::isfinite(out.U_demand.U3))
       return rejected(out, out.flags | kCtrlNonFiniteOutput);
-    }
     out.U = {limit(out.U_demand.U1, cfg_.output_limit.U1), limit(out.U_demand.U2, cfg_.output_limit.U2),
              limit(out.U_demand.U3, cfg_.output_limit.U3)};
     if (out.U.U1 != out.U_demand.U1) out.flags |= kCtrlLimitedU1;
     if (out.U.U2 != out.U_demand.U2) out.flags |= kCtrlLimitedU2;
     if (out.U.U3 != out.U_demand.U3) out.flags |= kCtrlLimitedU3;
 
-    for (int i = 0; i < 3; ++i) pending_e2_[i] = in.e2[i];
+    inner_ = inner;
+    for (int i = 0; i < 3; ++i) {
+      filter_[i] = filter[i];
+      pending_e2_[i] = in.e2[i];
+    }
     pending_dt_s_ = dt_s;
     pending_demand_ = out.U_demand;
     pending_applied_ = out.U;
     pending_valid_ = true;
+    last_step_accepted_ = true;
     return out;
   }
 
   /// What the actuators really produced for the last step (for example after thrust allocation
   /// desaturated it). The inner loop's anti-windup then judges saturation by this, not by the
-  /// controller's own per-channel limit.
+  /// controller's own per-channel limit. Ignored after a rejected step: that step applied nothing
+  /// of the controller's, and the pending integral belongs to the last accepted one.
   void report_achieved(const Wrench<T>& achieved) {
-    if (pending_valid_) pending_applied_ = achieved;
+    if (last_step_accepted_) pending_applied_ = achieved;
   }
 
   void reset() {
     inner_.reset();
     for (auto& f : filter_) f.reset();
     pending_valid_ = false;
+    last_step_accepted_ = false;
   }
 
   const InnerLoop& inner() const { return inner_; }
@@ -127,13 +137,12 @@ template <class T, class InnerLoop> class TrackingController {
 
   // The integral of the previous step's error is taken at the start of the next one, so that an
   // achieved wrench reported in between decides the anti-windup.
-  void commit_pending() {
-    if (!pending_valid_) return;
-    const int windup[3] = {windup_side(pending_demand_.U1, pending_applied_.U1),
-                           windup_side(pending_demand_.U2, pending_applied_.U2),
-                           windup_side(pending_demand_.U3, pending_applied_.U3)};
-    inner_.integrate(pending_e2_, pending_dt_s_, windup);
-    pending_valid_ = false;
+  struct Windup {
+    int side[3];
+  };
+  Windup pending_windup() const {
+    return {{windup_side(pending_demand_.U1, pending_applied_.U1), windup_side(pending_demand_.U2, pending_applied_.U2),
+             windup_side(pending_demand_.U3, pending_applied_.U3)}};
   }
 
   ControllerConfig<T> cfg_;
@@ -144,6 +153,7 @@ template <class T, class InnerLoop> class TrackingController {
   Wrench<T> pending_demand_{};
   Wrench<T> pending_applied_{};
   bool pending_valid_{false};
+  bool last_step_accepted_{false};
 };
 
 }  // namespace quv
