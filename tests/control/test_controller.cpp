@@ -296,12 +296,11 @@ TYPED_TEST(ControllerNitsmc, ReportAchievedChangesAntiWindup) {
   EXPECT_NE(exact.inner().integral(1), T(0));
 }
 
-// BUG PIN. The caller pattern of sim_host/src/simulation.cpp (step, then report_achieved(applied)
-// every cycle, including after a rejected step whose applied U is 0) must not change what a later
-// step does: a controller that saw a NaN sample should continue exactly like one that never saw it.
-// controller.hpp's report_achieved accepts the report while pending_valid_ still refers to the
-// PREVIOUS accepted step, so the 0 reported for the rejected step is taken as the achieved wrench of
-// the earlier step, windup_side(demand > 0, 0) = +1 freezes its e2 < 0, and e1 diverges.
+// The caller pattern of sim_host/src/simulation.cpp (step, then report_achieved(applied) every
+// cycle, including after a rejected step whose applied U is 0) must not change what a later step
+// does: a controller that saw a NaN sample continues exactly like one that never saw it. (Before
+// the fix, the 0 reported for the rejected step was taken as the achieved wrench of the previous
+// accepted step, windup_side(demand > 0, 0) = +1 froze its e2 < 0, and e1 diverged.)
 TYPED_TEST(ControllerNitsmc, ReportAfterRejectedStepIsNotMisattributed) {
   using T = typename TypeParam::Scalar;
   const ControllerConfig<T> c = unlimited_config<T>();
@@ -323,11 +322,11 @@ TYPED_TEST(ControllerNitsmc, ReportAfterRejectedStepIsNotMisattributed) {
   EXPECT_EQ(clean.inner().integral(0), (x.w - o1.alpha.alpha_w) * T(kDt));
 }
 
-// BUG PIN. kCtrlRejected includes kCtrlNonFiniteOutput and controller.hpp promises "no internal state
-// moved" under those flags, but on that path the α filters have already taken the sample (and the
-// pending integral was committed). Huge-but-finite p and v (p·v overflows in the model) give a
-// non-finite U; the next good step's α̇ then differs from a controller that never saw the sample.
-TEST(ControllerBugs, NonFiniteOutputMovesFilterState) {
+// kCtrlRejected includes kCtrlNonFiniteOutput and controller.hpp promises "no internal state moved"
+// under those flags. Huge-but-finite p and v (p·v overflows in the model) give a non-finite U; the
+// next good step's α̇ must equal that of a controller that never saw the sample. (Before the fix
+// the α filters had already taken the sample on that path.)
+TEST(ControllerRejection, NonFiniteOutputLeavesNoTrace) {
   using C = Combo<double, BacksteppingInnerLoop<double>>;
   auto a = C::make(), b = C::make();
   for (int k = 0; k < 5; ++k) {
