@@ -7,6 +7,7 @@ add_library(quv_sim STATIC
   src/run_output.cpp
   src/replay.cpp
   src/paper_report.cpp
+  src/thrusters.cpp
 )
 target_include_directories(quv_sim PUBLIC include)
 target_link_libraries(quv_sim PUBLIC quv_control Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -5,3 +5,4 @@ quv_test(test_sim_host unit
   test_scenario.cpp
   test_simulation.cpp
 )
+quv_test(test_thrusters unit test_thrusters.cpp)

@@ -1,0 +1,233 @@
+// The plant's ESC/motor/propeller model against independent expectations: the closed-form step
+// response 1 − e^(−t/τ), the RawCommand quantisation by hand, the thrust law, eq. (14) written
+// out here, and allocation -> RawCommand -> thrusters at steady state within the stated
+// quantisation bound.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "quv/control/allocation.hpp"
+#include "quv/control/thruster_params.hpp"
+#include "quv/sim/thrusters.hpp"
+
+namespace quv::sim {
+namespace {
+
+using P = ThrusterParams<double>;
+
+void command_all(Thrusters& th, int16_t a, int16_t b, int16_t c, int16_t d) {
+  const int16_t raw[4] = {a, b, c, d};
+  th.command_raw(raw);
+}
+
+// Eq. (14) with signed thrust and the §II-A spin directions, written out independently.
+struct Hand {
+  double U1, U2, U3, N;
+};
+Hand hand_forward(const P& p, const double om[4]) {
+  double t[4], x[4];
+  for (int i = 0; i < 4; ++i) {
+    x[i] = om[i] * std::fabs(om[i]);
+    t[i] = (om[i] >= 0.0 ? p.C_T_fwd : p.C_T_rev) * x[i];
+  }
+  const double k = std::sqrt(2.0) * p.b / 2.0;
+  return {t[0] + t[1] + t[2] + t[3], -k * (t[0] - t[1] - t[2] + t[3]), -k * (t[0] + t[1] - t[2] - t[3]),
+          p.C_Q * (x[0] - x[1] + x[2] - x[3])};
+}
+
+TEST(Thrusters, StartAtRest) {
+  Thrusters th(t200_thrusters());
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(th.speed(i), 0.0);
+    EXPECT_EQ(th.thrust(i), 0.0);
+  }
+  const Wrench<double> w = th.wrench();
+  EXPECT_EQ(w.U1, 0.0);
+  EXPECT_EQ(w.U2, 0.0);
+  EXPECT_EQ(w.U3, 0.0);
+  EXPECT_EQ(th.yaw_moment(), 0.0);
+}
+
+// Step response from rest: Ω(t) = Ω_cmd (1 − e^(−t/τ)), for any step size (exact discretisation).
+TEST(Thrusters, LagStepResponseIsClosedForm) {
+  const P p = t200_thrusters();
+  const double wc = 4000.0 * p.omega_max / 8191.0;
+  for (double dt : {0.001, 0.01, 0.037}) {
+    Thrusters th(p);
+    command_all(th, 4000, -4000, 8191, 0);
+    double t = 0.0;
+    for (int k = 0; k < 60; ++k) {
+      th.step(dt);
+      t += dt;
+      const double f = 1.0 - std::exp(-t / p.tau_m);
+      EXPECT_NEAR(th.speed(0), wc * f, 1e-9 * p.omega_max) << "dt " << dt << " t " << t;
+      EXPECT_NEAR(th.speed(1), -wc * f, 1e-9 * p.omega_max);
+      EXPECT_NEAR(th.speed(2), p.omega_max * f, 1e-9 * p.omega_max);
+      EXPECT_EQ(th.speed(3), 0.0);
+    }
+  }
+  // One time constant: 63.2 %.
+  Thrusters th(p);
+  command_all(th, 8191, 8191, 8191, 8191);
+  th.step(p.tau_m);
+  EXPECT_NEAR(th.speed(0) / p.omega_max, 1.0 - std::exp(-1.0), 1e-12);
+}
+
+// From a running speed to a new command: Ω(t) = Ω_c + (Ω_0 − Ω_c) e^(−t/τ), through zero.
+TEST(Thrusters, LagFromRunningSpeedReverses) {
+  const P p = t200_thrusters();
+  Thrusters th(p);
+  command_all(th, 6000, 6000, 6000, 6000);
+  th.step(100.0 * p.tau_m);  // settled
+  const double w0 = 6000.0 * p.omega_max / 8191.0;
+  EXPECT_NEAR(th.speed(0), w0, 1e-9);
+  command_all(th, -3000, -3000, -3000, -3000);
+  const double wc = -3000.0 * p.omega_max / 8191.0;
+  for (int k = 1; k <= 20; ++k) {
+    th.step(0.01);
+    EXPECT_NEAR(th.speed(0), wc + (w0 - wc) * std::exp(-0.01 * k / p.tau_m), 1e-9);
+  }
+  th.step(0.0);  // ignored
+  th.step(-1.0);
+  th.step(std::nan(""));
+  EXPECT_NEAR(th.speed(0), wc + (w0 - wc) * std::exp(-0.2 / p.tau_m), 1e-9);
+}
+
+// The ESC sees whole RawCommand steps of omega_max/8191, and out-of-range raw values clamp.
+TEST(Thrusters, CommandQuantisationAndClamping) {
+  const P p = t200_thrusters();
+  Thrusters th(p);
+  command_all(th, 1, -1, 8191, -8192);
+  const double q = p.omega_max / 8191.0;
+  EXPECT_DOUBLE_EQ(th.commanded_speed(0), q);
+  EXPECT_DOUBLE_EQ(th.commanded_speed(1), -q);
+  EXPECT_DOUBLE_EQ(th.commanded_speed(2), p.omega_max);
+  EXPECT_DOUBLE_EQ(th.commanded_speed(3), -p.omega_max);  // −8192 is beyond ±8191: clamped
+  EXPECT_EQ(th.raw_command(3), -8191);
+  command_all(th, 32767, -32768, 0, 8190);
+  EXPECT_DOUBLE_EQ(th.commanded_speed(0), p.omega_max);
+  EXPECT_DOUBLE_EQ(th.commanded_speed(1), -p.omega_max);
+  EXPECT_EQ(th.commanded_speed(2), 0.0);
+  EXPECT_DOUBLE_EQ(th.commanded_speed(3), 8190.0 * q);
+  // A speed between two steps reaches the ESC as the nearest step.
+  const double want = 1234.4 * q;
+  const int16_t raw = omega_to_raw(p, want);
+  EXPECT_EQ(raw, 1234);
+  command_all(th, raw, raw, raw, raw);
+  EXPECT_NEAR(th.commanded_speed(0), want, 0.5 * q);
+}
+
+// The speed never exceeds ±omega_max, whatever raw value arrives.
+TEST(Thrusters, SpeedClampedToLimit) {
+  const P p = t200_thrusters();
+  Thrusters th(p);
+  command_all(th, 8191, -8191, 32767, -32768);
+  for (int k = 0; k < 1000; ++k) {
+    th.step(0.01);
+    for (int i = 0; i < 4; ++i) ASSERT_LE(std::fabs(th.speed(i)), p.omega_max);
+  }
+  EXPECT_NEAR(th.speed(0), p.omega_max, 1e-9);
+  EXPECT_NEAR(th.speed(1), -p.omega_max, 1e-9);
+}
+
+// T = C_T Ω|Ω| with C_T_rev in reverse: at full speed the published 6.7 / 5.05 kgf.
+TEST(Thrusters, ThrustLaw) {
+  const P p = t200_thrusters();
+  Thrusters th(p);
+  command_all(th, 8191, -8191, 4096, -4096);
+  th.step(100.0);
+  EXPECT_NEAR(th.thrust(0), 6.7 * 9.80665, 1e-9);
+  EXPECT_NEAR(th.thrust(1), -5.05 * 9.80665, 1e-9);
+  const double w = 4096.0 * p.omega_max / 8191.0;
+  EXPECT_NEAR(th.thrust(2), p.C_T_fwd * w * w, 1e-12);
+  EXPECT_NEAR(th.thrust(3), -p.C_T_rev * w * w, 1e-12);
+}
+
+// The wrench is eq. (14) of the current speeds (with the reaction-torque yaw).
+TEST(Thrusters, WrenchIsForwardMapOfSpeeds) {
+  const P p = t200_thrusters();
+  Thrusters th(p);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> raw(-8191, 8191);
+  for (int k = 0; k < 50; ++k) {
+    command_all(th, int16_t(raw(rng)), int16_t(raw(rng)), int16_t(raw(rng)), int16_t(raw(rng)));
+    th.step(0.013);  // mid-transient
+    const double om[4] = {th.speed(0), th.speed(1), th.speed(2), th.speed(3)};
+    const Hand h = hand_forward(p, om);
+    const Wrench<double> w = th.wrench();
+    EXPECT_NEAR(w.U1, h.U1, 1e-12);
+    EXPECT_NEAR(w.U2, h.U2, 1e-12);
+    EXPECT_NEAR(w.U3, h.U3, 1e-12);
+    EXPECT_NEAR(th.yaw_moment(), h.N, 1e-12);
+  }
+}
+
+// allocate() -> omega_to_raw -> ESCs at steady state reproduces the demand within the
+// quantisation bound. Per propeller |ΔT_i| ≤ C_T (|Ω_i| q + q²/4), q = omega_max/8191 (the
+// command is off by at most q/2); so |ΔU1| ≤ Σ|ΔT_i|, |ΔU2|, |ΔU3| ≤ d Σ|ΔT_i|,
+// |ΔN| ≤ C_Q Σ(|Ω_i| q + q²/4). Worst case over all speeds, T200 set: 4 F/8191 (1 + 1/32764)
+// = 32.08 mN on U1, 6.81 mN m on U2 and U3, 0.54 mN m on N.
+TEST(Thrusters, AllocationThroughRawCommandReproducesDemand) {
+  const P p = t200_thrusters();
+  const double q = p.omega_max / 8191.0;
+  const double d = p.lever();
+  const double F = p.max_forward_thrust();
+  const double worst_U1 = 4.0 * p.C_T_fwd * (p.omega_max * q + 0.25 * q * q);
+  EXPECT_NEAR(worst_U1, 4.0 * F / 8191.0 * (1.0 + 1.0 / 32764.0), 1e-12);
+  EXPECT_LT(worst_U1, 0.0321);
+  EXPECT_LT(d * worst_U1, 0.00681);
+
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u1(-80.0, 120.0), mom(-12.0, 12.0);  // all attainable
+  double max_err_U1 = 0.0, max_err_M = 0.0, max_err_N = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    const Wrench<double> U{u1(rng), mom(rng), mom(rng)};
+    const AllocationResult<double> a = allocate(U, p);
+    ASSERT_EQ(a.flags, 0u);
+    int16_t raw[4];
+    double bound_T = 0.0, bound_x = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      raw[i] = omega_to_raw(p, a.omega[i]);
+      bound_T += quantisation_thrust_bound(p, a.omega[i]);
+      bound_x += std::fabs(a.omega[i]) * q + 0.25 * q * q;
+      // The per-propeller bound, checked by hand from the commanded speed.
+      const double wc = raw[i] * p.omega_max / 8191.0;
+      ASSERT_LE(std::fabs(wc - a.omega[i]), 0.5 * q + 1e-12);
+    }
+    Thrusters th(p);
+    th.command_raw(raw);
+    th.step(100.0 * p.tau_m);  // e^-100: steady state
+    const Wrench<double> w = th.wrench();
+    const double eU1 = std::fabs(w.U1 - U.U1), eU2 = std::fabs(w.U2 - U.U2), eU3 = std::fabs(w.U3 - U.U3);
+    const double eN = std::fabs(th.yaw_moment());
+    EXPECT_LE(eU1, bound_T + 1e-9);
+    EXPECT_LE(eU2, d * bound_T + 1e-9);
+    EXPECT_LE(eU3, d * bound_T + 1e-9);
+    EXPECT_LE(eN, p.C_Q * bound_x + 1e-12);
+    EXPECT_LE(bound_T, worst_U1);
+    max_err_U1 = std::fmax(max_err_U1, eU1);
+    max_err_M = std::fmax(max_err_M, std::fmax(eU2, eU3));
+    max_err_N = std::fmax(max_err_N, eN);
+  }
+  RecordProperty("max_err_U1_N", std::to_string(max_err_U1));
+  RecordProperty("max_err_U23_Nm", std::to_string(max_err_M));
+  RecordProperty("max_err_N_Nm", std::to_string(max_err_N));
+  EXPECT_LT(max_err_U1, 0.0321);
+}
+
+TEST(Thrusters, ResetStops) {
+  Thrusters th(t200_thrusters());
+  command_all(th, 5000, 5000, 5000, 5000);
+  th.step(1.0);
+  th.reset();
+  EXPECT_EQ(th.speed(0), 0.0);
+  EXPECT_EQ(th.commanded_speed(0), 0.0);
+  th.step(1.0);
+  EXPECT_EQ(th.speed(0), 0.0);
+}
+
+}  // namespace
+}  // namespace quv::sim
