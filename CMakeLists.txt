@@ -17,6 +17,7 @@ find_package(CLI11 REQUIRED)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 
 add_subdirectory(control)
+add_subdirectory(hal)
 add_subdirectory(sim_host)
 add_subdirectory(tools)
 

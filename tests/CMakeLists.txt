@@ -8,6 +8,7 @@ function(quv_test name label)
 endfunction()
 
 add_subdirectory(control)
+add_subdirectory(hal)
 add_subdirectory(sim_host)
 add_subdirectory(closed_loop)
 add_subdirectory(cli)

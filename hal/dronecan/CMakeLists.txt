@@ -1,0 +1,20 @@
+# The DroneCAN (UAVCAN v0) codec: bit packing, CRCs and signatures, CAN IDs and tail bytes, frame
+# splitting, the receive state machine and the message types. Pure code: no heap, no exceptions,
+# no I/O, no globals, so the same sources build for the host and the MCU.
+add_library(quv_dronecan STATIC
+  src/float16.cpp
+  src/bit_codec.cpp
+  src/dsdl_normalize.cpp
+  src/transmit.cpp
+  src/receive.cpp
+  src/messages/esc_raw_command.cpp
+  src/messages/esc_status.cpp
+  src/messages/node_status.cpp
+  src/messages/quv_trajectory_setpoint.cpp
+  src/messages/quv_trajectory_command.cpp
+  src/messages/quv_arm_command.cpp
+  src/messages/quv_navigation_state.cpp
+)
+target_include_directories(quv_dronecan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(quv_dronecan PUBLIC quv_hal_headers)
+target_compile_options(quv_dronecan PRIVATE -fno-exceptions -fno-rtti)

@@ -1,0 +1,107 @@
+#pragma once
+// The 29-bit CAN ID of DroneCAN frames and the tail byte (spec ch. 4.1 "ID field", "Payload";
+// facts §1.3, §1.4).
+//
+//   message:    prio[28..24] | data type ID[23..8]                          | 0[7] | src[6..0]
+//   anonymous:  prio[28..24] | discriminator[23..10] | dtid & 3 [9..8]      | 0[7] | 0
+//   service:    prio[28..24] | service type ID[23..16] | request[15] | dest[14..8] | 1[7] | src[6..0]
+//   tail byte:  SOT[7] | EOT[6] | toggle[5] | transfer ID[4..0]
+//
+// The builders mask each argument to its field width; validating it is the caller's job (the
+// transmitter does). The ID is the bare 29-bit number; hal::CanFrame::extended carries the flag.
+#include <cstdint>
+
+namespace quv::dronecan {
+
+inline constexpr std::uint8_t kPriorityHighest = 0;
+inline constexpr std::uint8_t kPriorityHigh = 8;
+inline constexpr std::uint8_t kPriorityMedium = 16;
+inline constexpr std::uint8_t kPriorityLow = 24;
+inline constexpr std::uint8_t kPriorityLowest = 31;
+inline constexpr std::uint8_t kMaxNodeId = 127;
+inline constexpr std::uint8_t kTransferIdMask = 31;
+
+enum class TransferKind : std::uint8_t {
+  kMessage,
+  kAnonymousMessage,  // source node 0; only single-frame, used by dynamic node ID allocation
+  kServiceRequest,
+  kServiceResponse,
+};
+
+struct CanIdFields {
+  TransferKind kind = TransferKind::kMessage;
+  std::uint8_t priority = 0;
+  std::uint16_t data_type_id = 0;     // message type ID; for anonymous frames only its low 2 bits;
+                                      // for services the 8-bit service type ID
+  std::uint8_t source_node_id = 0;    // 0 for anonymous messages
+  std::uint8_t destination_node_id = 0;  // services only
+  std::uint16_t discriminator = 0;    // anonymous messages only (14 bits)
+};
+
+constexpr std::uint32_t make_message_can_id(std::uint8_t priority, std::uint16_t data_type_id,
+                                            std::uint8_t source_node_id) {
+  return (static_cast<std::uint32_t>(priority & 0x1Fu) << 24) | (static_cast<std::uint32_t>(data_type_id) << 8) |
+         (source_node_id & 0x7Fu);
+}
+
+constexpr std::uint32_t make_anonymous_can_id(std::uint8_t priority, std::uint16_t discriminator,
+                                              std::uint16_t data_type_id) {
+  return (static_cast<std::uint32_t>(priority & 0x1Fu) << 24) |
+         (static_cast<std::uint32_t>(discriminator & 0x3FFFu) << 10) |
+         (static_cast<std::uint32_t>(data_type_id & 0x3u) << 8);
+}
+
+constexpr std::uint32_t make_service_can_id(std::uint8_t priority, std::uint8_t service_type_id, bool request,
+                                            std::uint8_t destination_node_id, std::uint8_t source_node_id) {
+  return (static_cast<std::uint32_t>(priority & 0x1Fu) << 24) | (static_cast<std::uint32_t>(service_type_id) << 16) |
+         (request ? (1u << 15) : 0u) | (static_cast<std::uint32_t>(destination_node_id & 0x7Fu) << 8) | (1u << 7) |
+         (source_node_id & 0x7Fu);
+}
+
+constexpr CanIdFields parse_can_id(std::uint32_t can_id) {
+  CanIdFields f;
+  f.priority = static_cast<std::uint8_t>((can_id >> 24) & 0x1Fu);
+  f.source_node_id = static_cast<std::uint8_t>(can_id & 0x7Fu);
+  if ((can_id & (1u << 7)) != 0) {
+    f.kind = (can_id & (1u << 15)) != 0 ? TransferKind::kServiceRequest : TransferKind::kServiceResponse;
+    f.data_type_id = static_cast<std::uint16_t>((can_id >> 16) & 0xFFu);
+    f.destination_node_id = static_cast<std::uint8_t>((can_id >> 8) & 0x7Fu);
+  } else if (f.source_node_id == 0) {
+    f.kind = TransferKind::kAnonymousMessage;
+    f.data_type_id = static_cast<std::uint16_t>((can_id >> 8) & 0x3u);
+    f.discriminator = static_cast<std::uint16_t>((can_id >> 10) & 0x3FFFu);
+  } else {
+    f.kind = TransferKind::kMessage;
+    f.data_type_id = static_cast<std::uint16_t>((can_id >> 8) & 0xFFFFu);
+  }
+  return f;
+}
+
+struct TailByte {
+  bool start_of_transfer = false;
+  bool end_of_transfer = false;
+  bool toggle = false;
+  std::uint8_t transfer_id = 0;
+};
+
+constexpr std::uint8_t make_tail_byte(bool start_of_transfer, bool end_of_transfer, bool toggle,
+                                      std::uint8_t transfer_id) {
+  return static_cast<std::uint8_t>((start_of_transfer ? 0x80u : 0u) | (end_of_transfer ? 0x40u : 0u) |
+                                   (toggle ? 0x20u : 0u) | (transfer_id & kTransferIdMask));
+}
+
+constexpr TailByte parse_tail_byte(std::uint8_t tail) {
+  TailByte t;
+  t.start_of_transfer = (tail & 0x80u) != 0;
+  t.end_of_transfer = (tail & 0x40u) != 0;
+  t.toggle = (tail & 0x20u) != 0;
+  t.transfer_id = static_cast<std::uint8_t>(tail & kTransferIdMask);
+  return t;
+}
+
+/// How far `to` is ahead of `from` on the 5-bit transfer-ID circle, 0..31.
+constexpr std::uint8_t transfer_id_forward_distance(std::uint8_t from, std::uint8_t to) {
+  return static_cast<std::uint8_t>((to - from) & kTransferIdMask);
+}
+
+}  // namespace quv::dronecan

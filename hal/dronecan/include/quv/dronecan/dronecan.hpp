@@ -1,0 +1,17 @@
+#pragma once
+// Everything of the DroneCAN codec in one include.
+#include "quv/dronecan/bit_codec.hpp"
+#include "quv/dronecan/can_id.hpp"
+#include "quv/dronecan/config.hpp"
+#include "quv/dronecan/crc.hpp"
+#include "quv/dronecan/float16.hpp"
+#include "quv/dronecan/messages/esc_raw_command.hpp"
+#include "quv/dronecan/messages/esc_status.hpp"
+#include "quv/dronecan/messages/message_helpers.hpp"
+#include "quv/dronecan/messages/node_status.hpp"
+#include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_navigation_state.hpp"
+#include "quv/dronecan/messages/quv_trajectory_command.hpp"
+#include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
+#include "quv/dronecan/receive.hpp"
+#include "quv/dronecan/transmit.hpp"

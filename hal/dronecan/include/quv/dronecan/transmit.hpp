@@ -1,0 +1,71 @@
+#pragma once
+// Message transfer -> classic CAN frames (spec ch. 4.1; facts §1.4, §1.5; libcanard
+// enqueueTxFrames):
+//   * payload <= 7 bytes: one frame, payload + tail 0xC0 | tid, no CRC;
+//   * longer: the transfer CRC (seeded from the signature) is prepended low byte first, the
+//     CRC + payload is cut into 7-byte chunks, each followed by a tail; SOT on the first frame,
+//     EOT on the last, the toggle bit 0, 1, 0, ... Frame count = ceil((len + 2) / 7).
+// Frames come out in transmission order; push them all at once (facts §1.8, "Transmit timing").
+#include <cstddef>
+#include <cstdint>
+
+#include "quv/dronecan/can_id.hpp"
+#include "quv/dronecan/config.hpp"
+#include "quv/hal/can_frame.hpp"
+
+namespace quv::dronecan {
+
+struct MessageTransfer {
+  std::uint8_t priority = kPriorityMedium;
+  std::uint16_t data_type_id = 0;
+  std::uint64_t signature = 0;  // only used for multi-frame transfers (the CRC seed)
+  std::uint8_t source_node_id = 0;
+  std::uint8_t transfer_id = 0;
+  const std::uint8_t* payload = nullptr;
+  std::size_t payload_len = 0;
+};
+
+enum class TxError : std::uint8_t {
+  kNone,
+  kBadPriority,      // > 31
+  kBadSourceNode,    // 0 (anonymous transfers are not sent by this codec) or > 127
+  kBadTransferId,    // > 31
+  kNullPayload,      // payload == nullptr with payload_len > 0
+  kOutputTooSmall,   // out_capacity < frame_count_for_payload(payload_len)
+  kEncodeFailed,     // (message helpers) the message could not be serialised
+};
+
+struct TxResult {
+  TxError error = TxError::kNone;
+  std::size_t frame_count = 0;  // frames written to out (0 on error)
+  bool ok() const { return error == TxError::kNone; }
+};
+
+/// Frames a message transfer of `payload_len` bytes takes on classic CAN.
+constexpr std::size_t frame_count_for_payload(std::size_t payload_len) {
+  return payload_len <= kPayloadBytesPerFrame
+             ? 1
+             : (payload_len + kTransferCrcBytes + kPayloadBytesPerFrame - 1) / kPayloadBytesPerFrame;
+}
+
+/// Writes the frames of `t` to out[0 .. frame_count). Nothing is written on error.
+TxResult make_message_frames(const MessageTransfer& t, hal::CanFrame* out, std::size_t out_capacity);
+
+/// Transfer-ID counter of one transfer descriptor (one per data type we publish, since the source
+/// is always this node): take() returns the ID to use and advances it mod 32.
+class TransferIdCounter {
+ public:
+  constexpr TransferIdCounter() = default;
+  constexpr explicit TransferIdCounter(std::uint8_t first) : next_(first & 31u) {}
+  constexpr std::uint8_t take() {
+    const std::uint8_t id = next_;
+    next_ = static_cast<std::uint8_t>((next_ + 1u) & 31u);
+    return id;
+  }
+  constexpr std::uint8_t peek() const { return next_; }
+
+ private:
+  std::uint8_t next_ = 0;
+};
+
+}  // namespace quv::dronecan

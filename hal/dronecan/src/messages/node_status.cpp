@@ -1,0 +1,32 @@
+#include "quv/dronecan/messages/node_status.hpp"
+
+#include "quv/dronecan/bit_codec.hpp"
+
+namespace quv::dronecan {
+
+bool encode(const NodeStatus& msg, std::uint8_t* buf, std::size_t capacity, std::size_t& out_len) {
+  BitWriter w(buf, capacity);
+  w.write_unsigned(msg.uptime_sec, 32);
+  w.write_unsigned_saturated(msg.health, 2);
+  w.write_unsigned_saturated(msg.mode, 3);
+  w.write_unsigned_saturated(msg.sub_mode, 3);
+  w.write_unsigned(msg.vendor_specific_status_code, 16);
+  if (!w.ok()) return false;
+  out_len = w.byte_length();
+  return true;
+}
+
+bool decode(const std::uint8_t* payload, std::size_t len, NodeStatus& msg) {
+  BitReader r(payload, len);
+  NodeStatus m;
+  m.uptime_sec = static_cast<std::uint32_t>(r.read_unsigned(32));
+  m.health = static_cast<std::uint8_t>(r.read_unsigned(2));
+  m.mode = static_cast<std::uint8_t>(r.read_unsigned(3));
+  m.sub_mode = static_cast<std::uint8_t>(r.read_unsigned(3));
+  m.vendor_specific_status_code = static_cast<std::uint16_t>(r.read_unsigned(16));
+  if (!r.ok()) return false;
+  msg = m;
+  return true;
+}
+
+}  // namespace quv::dronecan

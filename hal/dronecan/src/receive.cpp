@@ -1,0 +1,219 @@
+// The reception state machine; the rules, in order, are listed in receive.hpp.
+#include "quv/dronecan/receive.hpp"
+
+#include "quv/dronecan/can_id.hpp"
+#include "quv/dronecan/crc.hpp"
+
+namespace quv::dronecan {
+
+const char* rx_reject_name(RxReject reason) {
+  switch (reason) {
+    case RxReject::kErrorFrame: return "error_frame";
+    case RxReject::kRemoteFrame: return "remote_frame";
+    case RxReject::kNotExtended: return "not_extended";
+    case RxReject::kCanFdFrame: return "can_fd_frame";
+    case RxReject::kBadLength: return "bad_length";
+    case RxReject::kServiceFrame: return "service_frame";
+    case RxReject::kAnonymousFrame: return "anonymous_frame";
+    case RxReject::kUnknownDataType: return "unknown_data_type";
+    case RxReject::kNoFreeSlot: return "no_free_slot";
+    case RxReject::kMissedStart: return "missed_start";
+    case RxReject::kWrongToggle: return "wrong_toggle";
+    case RxReject::kWrongTransferId: return "wrong_transfer_id";
+    case RxReject::kShortFirstFrame: return "short_first_frame";
+    case RxReject::kPayloadOverflow: return "payload_overflow";
+    case RxReject::kBadCrc: return "bad_crc";
+    case RxReject::kCount: break;
+  }
+  return "unknown";
+}
+
+std::uint32_t RxStats::total_rejected() const {
+  std::uint32_t n = 0;
+  for (std::uint32_t c : rejected) n += c;
+  return n;
+}
+
+bool Receiver::register_type(const DataTypeRegistration& type) {
+  if (type_count_ >= kMaxRegisteredTypes || type.max_payload_len > kMaxPayloadBytes) return false;
+  for (std::size_t i = 0; i < type_count_; ++i)
+    if (types_[i].data_type_id == type.data_type_id) return false;
+  types_[type_count_++] = type;
+  return true;
+}
+
+std::size_t Receiver::slots_in_use() const {
+  std::size_t n = 0;
+  for (const Slot& s : slots_) n += s.used ? 1 : 0;
+  return n;
+}
+
+RxResult Receiver::reject(RxReject reason) {
+  ++stats_.rejected[static_cast<std::size_t>(reason)];
+  return RxResult{RxStatus::kRejected, reason};
+}
+
+bool Receiver::timed_out(const Slot& s, std::uint64_t now_us) {
+  return now_us < s.timestamp_us || now_us - s.timestamp_us > kTransferTimeoutUs;
+}
+
+Receiver::Slot* Receiver::find_slot(std::uint16_t data_type_id, std::uint8_t source_node_id) {
+  for (Slot& s : slots_)
+    if (s.used && s.data_type_id == data_type_id && s.source_node_id == source_node_id) return &s;
+  return nullptr;
+}
+
+Receiver::Slot* Receiver::allocate_slot(std::uint64_t now_us) {
+  // A slot is free if unused, or if it never got a transfer going (a rejected first frame).
+  for (Slot& s : slots_)
+    if (!s.used || !s.initialised) return &s;
+  // No free slot: take the one whose last transfer started longest ago, if it is stale.
+  Slot* oldest = nullptr;
+  for (Slot& s : slots_)
+    if (timed_out(s, now_us) && (oldest == nullptr || s.timestamp_us < oldest->timestamp_us)) oldest = &s;
+  if (oldest != nullptr && oldest->in_progress) ++stats_.transfers_abandoned;
+  return oldest;
+}
+
+void Receiver::release_stale(std::uint64_t now_us) {
+  for (Slot& s : slots_) {
+    if (s.used && timed_out(s, now_us)) {
+      if (s.in_progress) ++stats_.transfers_abandoned;
+      s = Slot{};
+    }
+  }
+}
+
+RxResult Receiver::on_frame(const hal::CanFrame& frame, std::uint64_t now_us, RxTransfer& out) {
+  ++stats_.frames;
+  // 1. What the frame is.
+  if (frame.error) return reject(RxReject::kErrorFrame);
+  if (frame.rtr) return reject(RxReject::kRemoteFrame);
+  if (!frame.extended) return reject(RxReject::kNotExtended);
+  if (frame.fd) return reject(RxReject::kCanFdFrame);
+  if (frame.len < 1 || frame.len > kClassicFrameDataBytes) return reject(RxReject::kBadLength);
+
+  // 2.-3. What it carries.
+  const CanIdFields id = parse_can_id(frame.id & hal::CanFrame::kExtendedIdMask);
+  if (id.kind == TransferKind::kServiceRequest || id.kind == TransferKind::kServiceResponse)
+    return reject(RxReject::kServiceFrame);
+  if (id.kind == TransferKind::kAnonymousMessage) return reject(RxReject::kAnonymousFrame);
+  std::size_t type_index = type_count_;
+  for (std::size_t i = 0; i < type_count_; ++i)
+    if (types_[i].data_type_id == id.data_type_id) type_index = i;
+  if (type_index == type_count_) return reject(RxReject::kUnknownDataType);
+  const DataTypeRegistration& type = types_[type_index];
+
+  const TailByte tail = parse_tail_byte(frame.data[frame.len - 1]);
+  const std::uint8_t n_data = static_cast<std::uint8_t>(frame.len - 1);
+
+  // 4. The slot of this descriptor.
+  Slot* slot = find_slot(id.data_type_id, id.source_node_id);
+  if (slot == nullptr) {
+    if (!tail.start_of_transfer) return reject(RxReject::kMissedStart);
+    slot = allocate_slot(now_us);
+    if (slot == nullptr) return reject(RxReject::kNoFreeSlot);
+    *slot = Slot{};
+    slot->used = true;
+    slot->data_type_id = id.data_type_id;
+    slot->source_node_id = id.source_node_id;
+    slot->type_index = static_cast<std::uint8_t>(type_index);
+  }
+  Slot& s = *slot;
+
+  // 5. Restart.
+  const std::uint8_t previous_tid = static_cast<std::uint8_t>((s.transfer_id - 1u) & kTransferIdMask);
+  const bool restart = !s.initialised || timed_out(s, now_us) ||
+                       (tail.start_of_transfer && tail.transfer_id != previous_tid);
+  if (restart) {
+    if (s.in_progress) ++stats_.transfers_abandoned;
+    s.initialised = false;
+    s.in_progress = false;
+    if (!tail.start_of_transfer) return reject(RxReject::kMissedStart);
+    s.transfer_id = tail.transfer_id;
+  }
+
+  if (!s.in_progress) {
+    // 6. Only a start frame with the expected TID opens a transfer.
+    if (!tail.start_of_transfer) return reject(RxReject::kMissedStart);
+    if (tail.transfer_id != s.transfer_id) return reject(RxReject::kWrongTransferId);
+
+    if (tail.end_of_transfer) {
+      // 7. Single-frame transfer: no CRC.
+      s.initialised = true;
+      s.timestamp_us = now_us;
+      s.transfer_id = static_cast<std::uint8_t>((tail.transfer_id + 1u) & kTransferIdMask);
+      if (n_data > type.max_payload_len) return reject(RxReject::kPayloadOverflow);
+      out.timestamp_us = now_us;
+      out.data_type_id = id.data_type_id;
+      out.source_node_id = id.source_node_id;
+      out.priority = id.priority;
+      out.transfer_id = tail.transfer_id;
+      out.payload_len = n_data;
+      for (std::uint8_t i = 0; i < n_data; ++i) out.payload[i] = frame.data[i];
+      ++stats_.frames_accepted;
+      ++stats_.transfers_completed;
+      return RxResult{RxStatus::kTransferComplete, RxReject::kCount};
+    }
+
+    // 8. First frame of a multi-frame transfer.
+    if (tail.toggle) return reject(RxReject::kWrongToggle);
+    if (frame.len < 4) return reject(RxReject::kShortFirstFrame);
+    const std::uint8_t n_payload = static_cast<std::uint8_t>(n_data - kTransferCrcBytes);
+    s.initialised = true;
+    s.timestamp_us = now_us;
+    if (n_payload > type.max_payload_len) {
+      s.transfer_id = static_cast<std::uint8_t>((tail.transfer_id + 1u) & kTransferIdMask);
+      return reject(RxReject::kPayloadOverflow);
+    }
+    s.in_progress = true;
+    s.next_toggle = true;
+    s.priority = id.priority;
+    s.crc_expected = static_cast<std::uint16_t>(frame.data[0] | (frame.data[1] << 8));
+    s.crc_running = crc16_add(transfer_crc_seed(type.signature), frame.data + kTransferCrcBytes, n_payload);
+    for (std::uint8_t i = 0; i < n_payload; ++i) s.buf[i] = frame.data[kTransferCrcBytes + i];
+    s.len = n_payload;
+    ++stats_.frames_accepted;
+    return RxResult{RxStatus::kAccepted, RxReject::kCount};
+  }
+
+  // 9. A following frame of the open transfer.
+  if (tail.start_of_transfer) return reject(RxReject::kWrongTransferId);  // the previous TID again
+  if (tail.toggle != s.next_toggle) return reject(RxReject::kWrongToggle);
+  if (tail.transfer_id != s.transfer_id) return reject(RxReject::kWrongTransferId);
+
+  // 10. Room for it.
+  const auto finish = [&s, &tail]() {
+    s.in_progress = false;
+    s.transfer_id = static_cast<std::uint8_t>((tail.transfer_id + 1u) & kTransferIdMask);
+  };
+  if (s.len + n_data > type.max_payload_len) {
+    finish();
+    return reject(RxReject::kPayloadOverflow);
+  }
+  for (std::uint8_t i = 0; i < n_data; ++i) s.buf[s.len + i] = frame.data[i];
+  s.len = static_cast<std::uint16_t>(s.len + n_data);
+  s.crc_running = crc16_add(s.crc_running, frame.data, n_data);
+
+  if (!tail.end_of_transfer) {
+    s.next_toggle = !s.next_toggle;
+    ++stats_.frames_accepted;
+    return RxResult{RxStatus::kAccepted, RxReject::kCount};
+  }
+
+  // 11. End of transfer: check the CRC.
+  finish();
+  if (s.crc_running != s.crc_expected) return reject(RxReject::kBadCrc);
+  out.timestamp_us = s.timestamp_us;
+  out.data_type_id = s.data_type_id;
+  out.source_node_id = s.source_node_id;
+  out.priority = s.priority;
+  out.transfer_id = tail.transfer_id;
+  out.payload_len = s.len;
+  for (std::uint16_t i = 0; i < s.len; ++i) out.payload[i] = s.buf[i];
+  ++stats_.frames_accepted;
+  ++stats_.transfers_completed;
+  return RxResult{RxStatus::kTransferComplete, RxReject::kCount};
+}
+
+}  // namespace quv::dronecan
