@@ -49,24 +49,6 @@ template <class T> TrajectoryPoint<T> cast_ref(const TrajectoryPoint<double>& r)
   return o;
 }
 
-template <class T> ControllerConfig<T> cast_config(const ControllerConfig<double>& c) {
-  ControllerConfig<T> o{};
-  o.model = c.model.template cast<T>();
-  o.outer = {T(c.outer.k1), T(c.outer.k2), T(c.outer.k3), T(c.outer.max_travel_speed)};
-  o.reference = {T(c.reference.min_planar_speed), T(c.reference.max_tilt)};
-  o.filter_tau_s = T(c.filter_tau_s);
-  o.output_limit = {T(c.output_limit.U1), T(c.output_limit.U2), T(c.output_limit.U3)};
-  o.max_attitude = T(c.max_attitude);
-  return o;
-}
-
-template <class T> NitsmcGains<T> cast_gains(const NitsmcGains<double>& g) {
-  NitsmcGains<T> o{};
-  for (int i = 0; i < 3; ++i)
-    o.ch[i] = {T(g.ch[i].beta), T(g.ch[i].a), T(g.ch[i].b), T(g.ch[i].h), T(g.ch[i].boundary)};
-  return o;
-}
-
 template <class T> struct Replay {
   std::vector<NavState<T>> nav;
   std::vector<TrajectoryPoint<T>> ref;
@@ -101,8 +83,8 @@ void BM_ControlStep_Nitsmc_double(benchmark::State& state) {
 BENCHMARK(BM_ControlStep_Nitsmc_double);
 
 void BM_ControlStep_Nitsmc_float(benchmark::State& state) {
-  TrackingController<float, NitsmcInnerLoop<float>> ctl(cast_config<float>(default_controller_config()),
-                                                       cast_gains<float>(default_nitsmc_gains()));
+  TrackingController<float, NitsmcInnerLoop<float>> ctl(default_controller_config().cast<float>(),
+                                                       default_nitsmc_gains().cast<float>());
   run_controller<float>(state, ctl);
 }
 BENCHMARK(BM_ControlStep_Nitsmc_float);

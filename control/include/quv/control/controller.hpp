@@ -34,6 +34,15 @@ template <class T> struct ControllerConfig {
   T filter_tau_s;          // time constant of the α̇ filter
   Wrench<T> output_limit;  // |U_i| limit per channel; +inf for none
   T max_attitude;          // |φ|, |θ| of the navigation state beyond this are rejected, rad
+
+  template <class U> ControllerConfig<U> cast() const {
+    return {model.template cast<U>(),
+            {U(outer.k1), U(outer.k2), U(outer.k3), U(outer.max_travel_speed)},
+            {U(reference.min_planar_speed), U(reference.max_tilt)},
+            U(filter_tau_s),
+            {U(output_limit.U1), U(output_limit.U2), U(output_limit.U3)},
+            U(max_attitude)};
+  }
 };
 
 template <class T> struct ControlOutput {

@@ -17,6 +17,12 @@ template <class T> struct NitsmcChannelGains {
 
 template <class T> struct NitsmcGains {
   NitsmcChannelGains<T> ch[3];  // w, p, q
+
+  template <class U> NitsmcGains<U> cast() const {
+    NitsmcGains<U> o{};
+    for (int i = 0; i < 3; ++i) o.ch[i] = {U(ch[i].beta), U(ch[i].a), U(ch[i].b), U(ch[i].h), U(ch[i].boundary)};
+    return o;
+  }
 };
 
 template <class T> T nitsmc_surface(T e1, T e2, const NitsmcChannelGains<T>& g) {
