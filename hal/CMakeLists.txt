@@ -4,3 +4,4 @@ add_library(quv_hal_headers INTERFACE)
 target_include_directories(quv_hal_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 add_subdirectory(dronecan)
+include(backends.cmake)

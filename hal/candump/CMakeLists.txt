@@ -1,0 +1,3 @@
+add_library(quv_hal_candump STATIC src/candump_log.cpp)
+target_include_directories(quv_hal_candump PUBLIC include)
+target_link_libraries(quv_hal_candump PUBLIC quv_hal_headers)

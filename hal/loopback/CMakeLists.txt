@@ -1,0 +1,3 @@
+add_library(quv_hal_loopback STATIC src/loopback_bus.cpp)
+target_include_directories(quv_hal_loopback PUBLIC include)
+target_link_libraries(quv_hal_loopback PUBLIC quv_hal_headers)

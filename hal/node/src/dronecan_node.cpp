@@ -1,0 +1,31 @@
+#include "quv/hal/dronecan_node.hpp"
+
+namespace quv::hal {
+
+uint8_t DronecanNode::next_transfer_id(uint16_t data_type_id) {
+  for (std::size_t i = 0; i < tid_count_; ++i)
+    if (tids_[i].data_type_id == data_type_id) return tids_[i].counter.take();
+  if (tid_count_ == kMaxPublishedTypes) return 0;  // more types than slots: a programming error; TID 0
+  tids_[tid_count_] = {data_type_id, dronecan::TransferIdCounter{}};
+  return tids_[tid_count_++].counter.take();
+}
+
+bool DronecanNode::send_all(const CanFrame* frames, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!port_.send(frames[i])) {
+      ++tx_failures_;
+      return false;
+    }
+  }
+  return true;
+}
+
+bool DronecanNode::next_transfer(uint64_t now_us, dronecan::RxTransfer& out) {
+  CanFrame f;
+  while (port_.receive(f)) {
+    if (receiver_.on_frame(f, now_us, out).status == dronecan::RxStatus::kTransferComplete) return true;
+  }
+  return false;
+}
+
+}  // namespace quv::hal

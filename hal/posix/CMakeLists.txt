@@ -1,0 +1,3 @@
+add_library(quv_hal_posix STATIC src/posix_time.cpp)
+target_include_directories(quv_hal_posix PUBLIC include)
+target_link_libraries(quv_hal_posix PUBLIC quv_hal_headers)

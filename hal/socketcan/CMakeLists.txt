@@ -1,0 +1,3 @@
+add_library(quv_hal_socketcan STATIC src/socketcan_port.cpp)
+target_include_directories(quv_hal_socketcan PUBLIC include)
+target_link_libraries(quv_hal_socketcan PUBLIC quv_hal_headers)
