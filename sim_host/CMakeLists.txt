@@ -8,6 +8,7 @@ add_library(quv_sim STATIC
   src/replay.cpp
   src/paper_report.cpp
   src/thrusters.cpp
+  src/actuated_plant.cpp
 )
 target_include_directories(quv_sim PUBLIC include)
 target_link_libraries(quv_sim PUBLIC quv_control Eigen3::Eigen nlohmann_json::nlohmann_json)
@@ -15,3 +16,10 @@ target_link_libraries(quv_sim PUBLIC quv_control Eigen3::Eigen nlohmann_json::nl
 add_executable(quv-sim app/quv_sim_main.cpp app/plots.cpp)
 target_link_libraries(quv-sim PRIVATE quv_sim CLI11::CLI11)
 target_compile_definitions(quv-sim PRIVATE QUV_PLOT_DIR="${PROJECT_SOURCE_DIR}/tools/plot")
+
+# The plant as a bus node (host-in-the-loop).
+add_library(quv_sim_node STATIC src/plant_node.cpp)
+target_link_libraries(quv_sim_node PUBLIC quv_sim quv_hal_node)
+
+add_executable(quv-plant app/quv_plant_main.cpp)
+target_link_libraries(quv-plant PRIVATE quv_sim_node quv_hal_socketcan quv_hal_candump quv_hal_posix CLI11::CLI11)

@@ -45,6 +45,7 @@ struct CommonOptions {
   double duration_s = 800.0;
   double dt_s = 0.01;
   double control_hz = 100.0;
+  std::string actuators = "ideal";
   bool no_plots = false;
 };
 
@@ -56,6 +57,8 @@ void add_common(CLI::App* cmd, CommonOptions& o, bool with_scenario_default) {
   cmd->add_option("--control-hz", o.control_hz, "controller rate, Hz (a whole number of plant steps)")
       ->capture_default_str();
   cmd->add_option("--params", o.params_file, "parameter file (JSON, see docs/parameters.md)");
+  cmd->add_option("--actuators", o.actuators, "ideal (U acts directly, as in the paper) | thrusters (allocation, ESC, motors)")
+      ->capture_default_str();
   cmd->add_flag("--no-plots", o.no_plots, "write the CSV and JSON only");
 }
 
@@ -66,6 +69,8 @@ std::string prepare(const CommonOptions& o, const std::string& controller, RunCo
   cfg.scenario = *scenario;
   if (!parse_controller(controller, cfg.controller))
     return "unknown controller '" + controller + "' (expected nitsmc or bsc)";
+  if (!parse_actuators(o.actuators, cfg.actuators))
+    return "unknown actuators '" + o.actuators + "' (expected ideal or thrusters)";
   cfg.duration_s = o.duration_s;
   cfg.dt_s = o.dt_s;
   cfg.control_hz = o.control_hz;

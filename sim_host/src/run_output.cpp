@@ -39,6 +39,7 @@ json per_axis(const std::array<double, 3>& r) {
 json summary_to_json(const RunConfig& cfg, const RunSummary& s) {
   json doc = {{"scenario", scenario_name(cfg.scenario)},
               {"controller", controller_name(cfg.controller)},
+              {"actuators", actuator_name(cfg.actuators)},
               {"duration_s", cfg.duration_s},
               {"dt_s", cfg.dt_s},
               {"control_hz", cfg.control_hz},

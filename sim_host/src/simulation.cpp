@@ -5,11 +5,11 @@
 #include <sstream>
 #include <variant>
 
+#include "quv/control/allocation.hpp"
 #include "quv/control/backstepping.hpp"
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
 #include "quv/sim/plant.hpp"
-#include "quv/sim/rk4.hpp"
 
 namespace quv::sim {
 
@@ -58,7 +58,7 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params) {
       cfg.controller == ControllerKind::Nitsmc ? std::variant<Nitsmc, Bsc>(Nitsmc(params.controller, params.nitsmc))
                                                : std::variant<Nitsmc, Bsc>(Bsc(params.controller, params.bsc));
   const Plant plant(params.plant, /*hold_yaw=*/true);
-  PlantState state = PlantState::from_nav(initial_state(cfg.scenario));
+  ActuatedPlant vehicle(plant, cfg.actuators, params.actuator_limit, params.thrusters, initial_state(cfg.scenario));
 
   const long per_control = steps_per_control(cfg);
   const double control_dt = per_control * cfg.dt_s;
@@ -68,21 +68,27 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params) {
   result.samples.reserve(static_cast<size_t>(n_control) + 1);
   for (long k = 0; k <= n_control; ++k) {
     const double t = k * control_dt;
-    const NavState<double> nav = state.nav();
+    const NavState<double> nav = vehicle.nav();
     const TrajectoryPoint<double> ref = desired_trajectory(cfg.scenario, t);
     const ControlOutput<double> out =
         std::visit([&](auto& c) { return c.step(nav, ref, control_dt); }, controller);
     if (!out.ok()) ++result.rejected_steps;
-    Wrench<double> U = out.U;
-    U.U1 = std::clamp(U.U1, -params.actuator_limit.U1, params.actuator_limit.U1);
-    U.U2 = std::clamp(U.U2, -params.actuator_limit.U2, params.actuator_limit.U2);
-    U.U3 = std::clamp(U.U3, -params.actuator_limit.U3, params.actuator_limit.U3);
-    std::visit([&](auto& c) { c.report_achieved(U); }, controller);
-    result.samples.push_back({t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, U, out.flags});
+    if (cfg.actuators == ActuatorKind::Ideal) {
+      vehicle.command_wrench(out.U);
+      std::visit([&](auto& c) { c.report_achieved(vehicle.wrench()); }, controller);
+    } else {
+      // What the flight controller does on the vehicle: allocate, quantise to the ESC command.
+      const AllocationResult<double> a = allocate(out.U, params.thrusters);
+      int16_t raw[4] = {0, 0, 0, 0};
+      if (a.ok())
+        for (int i = 0; i < 4; ++i) raw[i] = omega_to_raw(params.thrusters, a.omega[i]);
+      vehicle.command_raw(raw);
+      std::visit([&](auto& c) { c.report_achieved(a.achieved); }, controller);
+    }
+    result.samples.push_back(
+        {t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, vehicle.wrench(), out.flags});
     if (k == n_control) break;
-    const Vec6 tau = wrench_to_tau(U);
-    const auto f = [&](const Vec12& x) { return plant.derivative(x, tau); };
-    for (long i = 0; i < per_control; ++i) state.x = rk4_step(f, state.x, cfg.dt_s);
+    for (long i = 0; i < per_control; ++i) vehicle.step(cfg.dt_s);
   }
   return result;
 }

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "quv/control/paper_defaults.hpp"
+#include "quv/control/thruster_params.hpp"
 
 namespace quv::sim {
 
@@ -16,6 +17,8 @@ struct SimParams {
   Wrench<double> actuator_limit = {kDefaultThrustLimit_N,
                                    std::numeric_limits<double>::infinity(),
                                    std::numeric_limits<double>::infinity()};
+  // The four thrusters, for runs with --actuators thrusters (docs/allocation.md).
+  ThrusterParams<double> thrusters = t200_thrusters();
 };
 
 }  // namespace quv::sim

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "quv/sim/actuated_plant.hpp"
 #include "quv/sim/scenario.hpp"
 #include "quv/sim/sim_params.hpp"
 
@@ -19,6 +20,7 @@ struct RunConfig {
   double duration_s = 800.0;
   double dt_s = 0.001;       // plant integration step
   double control_hz = 100.0;
+  ActuatorKind actuators = ActuatorKind::Ideal;
 };
 
 /// One row of the log, taken at each control step (the U is the one held until the next).

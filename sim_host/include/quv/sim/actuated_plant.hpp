@@ -1,0 +1,48 @@
+#pragma once
+// The plant with its actuators: either ideal (U1..U3 act directly, clipped to a limit, as in the
+// paper) or the four thrusters (ESC command -> motor lag -> thrust). One place that says how a
+// command becomes a wrench over a plant step, shared by the in-process runner and the plant node,
+// so that the two are the same simulation.
+#include <cstdint>
+#include <string>
+
+#include "quv/control/thruster_params.hpp"
+#include "quv/sim/plant.hpp"
+#include "quv/sim/thrusters.hpp"
+
+namespace quv::sim {
+
+enum class ActuatorKind { Ideal, Thrusters };
+const char* actuator_name(ActuatorKind k);
+bool parse_actuators(const std::string& name, ActuatorKind& out);
+
+class ActuatedPlant {
+ public:
+  ActuatedPlant(const Plant& plant, ActuatorKind kind, const Wrench<double>& ideal_limit,
+                const ThrusterParams<double>& thrusters, const NavState<double>& x0);
+
+  /// Ideal actuators: the wrench to apply, clipped to the limit (ignored with thrusters).
+  void command_wrench(const Wrench<double>& U);
+  /// Thrusters: the ESC RawCommand per propeller (ignored with ideal actuators).
+  void command_raw(const int16_t raw[4]);
+  /// Advances by dt_s: the plant sees the wrench of the actuators at the start of the step
+  /// (held over it, RK4), then the motors follow their commands for the same dt_s.
+  void step(double dt_s);
+
+  /// What the actuators produce now.
+  Wrench<double> wrench() const;
+  NavState<double> nav() const { return state_.nav(); }
+  const PlantState& state() const { return state_; }
+  const Thrusters& thrusters() const { return thrusters_; }
+  ActuatorKind kind() const { return kind_; }
+
+ private:
+  const Plant& plant_;
+  ActuatorKind kind_;
+  Wrench<double> limit_;
+  Wrench<double> ideal_{0, 0, 0};
+  Thrusters thrusters_;
+  PlantState state_;
+};
+
+}  // namespace quv::sim

@@ -1,0 +1,55 @@
+#pragma once
+// The simulated vehicle as a bus node: it acts as the four ESCs (takes the flight controller's
+// uavcan.equipment.esc.RawCommand, answers with one uavcan.equipment.esc.Status per ESC) and as
+// the navigation sensor (publishes quv.NavigationState). Target-independent of the clock: the
+// host program decides when to call what (real time, or lockstep).
+#include <cstdint>
+
+#include "quv/hal/dronecan_node.hpp"
+#include "quv/sim/actuated_plant.hpp"
+
+namespace quv::sim {
+
+struct PlantNodeConfig {
+  uint8_t node_id = 20;
+  uint8_t flight_controller = 10;  // the only node whose ESC commands and status count
+};
+
+/// Flight mode the flight controller reports in its NodeStatus (bits 0-2 of the vendor code).
+inline constexpr uint8_t kFcModeDisarmed = 0;
+inline constexpr uint8_t kFcModeFailsafe = 4;
+
+struct PlantNodeCounters {
+  uint32_t esc_commands = 0;          // accepted RawCommands
+  uint32_t esc_commands_rejected = 0; // from another node, or fewer than 4 elements
+  uint32_t fc_status = 0;             // NodeStatus messages of the flight controller
+  uint32_t undecodable = 0;
+};
+
+class PlantNode {
+ public:
+  PlantNode(hal::CanPort& port, const PlantNodeConfig& cfg, ActuatedPlant& vehicle);
+
+  /// Takes every pending frame. Returns the number of ESC commands applied.
+  int poll(uint64_t now_us);
+
+  void publish_nav(uint64_t stamp_us);
+  void publish_esc_status();
+  void publish_node_status(uint64_t now_us);
+
+  /// What the flight controller last said it was doing; -1 before its first NodeStatus.
+  int fc_mode() const { return fc_mode_; }
+  const PlantNodeCounters& counters() const { return counters_; }
+  const hal::DronecanNode& node() const { return node_; }
+
+ private:
+  PlantNodeConfig cfg_;
+  hal::DronecanNode node_;
+  ActuatedPlant& vehicle_;
+  PlantNodeCounters counters_{};
+  int fc_mode_ = -1;
+  uint64_t boot_us_ = 0;
+  bool booted_ = false;
+};
+
+}  // namespace quv::sim
