@@ -18,6 +18,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 
 add_subdirectory(control)
 add_subdirectory(hal)
+add_subdirectory(firmware)
 add_subdirectory(sim_host)
 add_subdirectory(tools)
 

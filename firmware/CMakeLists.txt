@@ -1,0 +1,12 @@
+# The flight-controller app (target-independent) and one folder per target.
+add_library(quv_fw_app STATIC
+  app/src/fc_config.cpp
+  app/src/reference_source.cpp
+  app/src/flight_controller.cpp
+  app/src/fc_node.cpp
+)
+target_include_directories(quv_fw_app PUBLIC app/include)
+target_link_libraries(quv_fw_app PUBLIC quv_control quv_dronecan quv_hal_node)
+target_compile_options(quv_fw_app PRIVATE -fno-exceptions -fno-rtti)
+
+add_subdirectory(host)

@@ -1,0 +1,48 @@
+#pragma once
+// The flight controller's configuration: one place per build, defaults for the paper's vehicle.
+#include <cstdint>
+
+#include "quv/control/controller.hpp"
+#include "quv/control/nitsmc.hpp"
+#include "quv/control/thruster_params.hpp"
+
+namespace quv::fw {
+
+/// The app's scalar: single precision, as on the Cortex-M4F it is written for.
+using Scalar = float;
+
+/// Node IDs on the bus (DroneCAN node IDs 1..127).
+struct BusNodes {
+  uint8_t flight_controller = 10;
+  uint8_t navigation = 20;  // the only node whose NavigationState is used (the plant node on the host)
+  uint8_t escs = 20;        // the node whose ESC Status is used (the plant node acts as the four ESCs)
+  uint8_t commanders[4] = {100, 0, 0, 0};  // nodes allowed to send setpoints and commands (0 = unused)
+  bool is_commander(uint8_t node) const {
+    for (uint8_t c : commanders)
+      if (c != 0 && c == node) return true;
+    return false;
+  }
+};
+
+/// What a setpoint may ask for; beyond it the setpoint is rejected and counted.
+struct SetpointEnvelope {
+  Scalar max_abs_position_m = 1000.0f;  // each axis
+  Scalar max_speed_m_s = 2.75f;         // |velocity|: the law's max_travel_speed
+  Scalar max_accel_m_s2 = 2.0f;         // |acceleration|
+};
+
+struct FcConfig {
+  BusNodes nodes;
+  double loop_hz = 100.0;
+  uint32_t nav_timeout_us = 100000;       // nav older than this is stale: thrusters stop (failsafe)
+  uint32_t setpoint_timeout_us = 500000;  // no setpoint for this long: hold the last one
+  SetpointEnvelope envelope;
+  ControllerConfig<Scalar> controller;
+  NitsmcGains<Scalar> gains;
+  ThrusterParams<Scalar> thrusters;
+};
+
+/// The paper's vehicle and gains, four T200-class thrusters.
+FcConfig default_fc_config();
+
+}  // namespace quv::fw

@@ -1,0 +1,62 @@
+#pragma once
+// The flight controller on the bus: decodes what arrives, hands it to FlightController, and puts
+// its ESC commands and its status on the bus. Target-independent: the host process and the MCU
+// image each give it a CanPort and call poll() and tick().
+#include <cstdint>
+
+#include "quv/fw/flight_controller.hpp"
+#include "quv/hal/dronecan_node.hpp"
+
+namespace quv::fw {
+
+/// Priorities (0 highest): ESC commands first, status last (facts §1.9, ArduPilot practice).
+inline constexpr uint8_t kPrioEscCommand = 4;
+inline constexpr uint8_t kPrioNodeStatus = 31;
+
+/// NodeStatus.vendor_specific_status_code of the flight controller:
+///   bits 0-2 FlightMode, bit 3 nav fresh, bit 4 setpoint fresh, bit 5 holding the last setpoint,
+///   bit 6 allocation saturated in the last step, bit 7 the law rejected the last step,
+///   bits 8-15 count of rejected inputs (wraps at 256).
+uint16_t fc_status_code(const FlightController& fc, const StepOutput& last, uint64_t now_us);
+
+struct FcNodeCounters {
+  uint32_t esc_status_received = 0;
+  uint32_t esc_status_rejected = 0;  // from a node other than the ESCs', or an index beyond 3
+  uint32_t undecodable = 0;          // a complete transfer whose payload did not decode
+  uint32_t unexpected_type = 0;      // subscribed but not handled (none today)
+};
+
+class FcNode {
+ public:
+  FcNode(hal::CanPort& port, const FcConfig& cfg);
+
+  /// Takes every pending frame; returns the number of navigation states accepted (the lockstep
+  /// host loop steps once per new one).
+  int poll(uint64_t now_us);
+  /// One control period: step the controller, send the ESC command, and the NodeStatus when due
+  /// (1 Hz, and at once on a mode change).
+  StepOutput tick(uint64_t now_us);
+
+  const FlightController& controller() const { return fc_; }
+  const hal::DronecanNode& node() const { return node_; }
+  const FcNodeCounters& counters() const { return counters_; }
+  /// Latest ESC feedback per propeller (rpm from uavcan.equipment.esc.Status).
+  int32_t esc_rpm(int i) const { return esc_rpm_[i]; }
+  uint64_t last_nav_stamp_us() const { return last_nav_stamp_us_; }
+
+ private:
+  void send_node_status(uint64_t now_us, const StepOutput& last);
+
+  FcConfig cfg_;
+  hal::DronecanNode node_;
+  FlightController fc_;
+  FcNodeCounters counters_{};
+  int32_t esc_rpm_[4] = {0, 0, 0, 0};
+  uint64_t boot_us_ = 0, last_status_us_ = 0;
+  bool booted_ = false;
+  bool status_sent_ = false;
+  FlightMode last_mode_ = FlightMode::Disarmed;
+  uint64_t last_nav_stamp_us_ = 0;
+};
+
+}  // namespace quv::fw

@@ -1,0 +1,122 @@
+#pragma once
+// The flight controller's logic, without the bus: modes and arming, input validation, failsafes,
+// and one control step (law -> allocation -> ESC commands). The bus node (bus_node.hpp) feeds it
+// decoded messages and sends what it returns. Every input is checked; every rejection has a
+// reason and a counter, visible in the node's status.
+#include <cstdint>
+
+#include "quv/control/allocation.hpp"
+#include "quv/control/controller.hpp"
+#include "quv/control/nitsmc.hpp"
+#include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_navigation_state.hpp"
+#include "quv/dronecan/messages/quv_trajectory_command.hpp"
+#include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
+#include "quv/fw/fc_config.hpp"
+#include "quv/fw/reference_source.hpp"
+
+namespace quv::fw {
+
+enum class FlightMode : uint8_t {
+  Disarmed = 0,       // thrusters stopped
+  Hold = 1,           // hold the position at arming
+  TrackSetpoint = 2,  // track quv.TrajectorySetpoint (hold the last one when they stop)
+  TrackBuiltin = 3,   // track the started built-in trajectory
+  FailsafeNav = 4,    // armed, but the navigation state went stale: thrusters stopped until re-armed
+};
+const char* flight_mode_name(FlightMode m);
+
+/// Why an input was not used. Each has a counter in FcCounters.
+enum class Rejection : uint8_t {
+  kNone,
+  kNavFromUnknownNode,
+  kNavNonFinite,
+  kNavAttitude,            // |φ| or |θ| beyond the controller's limit
+  kNavOutOfOrder,          // timestamp older than the last accepted one
+  kSetpointFromUnknownNode,
+  kSetpointNonFinite,
+  kSetpointOutsideEnvelope,
+  kCommandFromUnknownNode,
+  kCommandNotForUs,        // ArmCommand for another node: not an error, counted apart
+  kCommandInvalid,         // unknown mode or trajectory kind, bad scale
+  kArmWithoutFreshNav,
+  kArmWithoutTrajectory,
+  kCount,
+};
+inline constexpr int kRejectionCount = static_cast<int>(Rejection::kCount);
+const char* rejection_name(Rejection r);
+
+struct FcCounters {
+  uint32_t nav_accepted = 0;
+  uint32_t setpoints_accepted = 0;
+  uint32_t commands_accepted = 0;
+  uint32_t rejected[kRejectionCount] = {};
+  uint32_t control_steps = 0;
+  uint32_t controller_rejected_steps = 0;  // the law refused a step (flagged): zero output
+  uint32_t allocation_saturated_steps = 0;
+  uint32_t failsafe_entries = 0;
+  uint32_t setpoint_hold_entries = 0;
+  uint32_t count(Rejection r) const { return rejected[static_cast<int>(r)]; }
+  uint32_t total_rejected() const;
+};
+
+/// What one control step produces.
+struct StepOutput {
+  int16_t raw[4] = {0, 0, 0, 0};  // ESC RawCommand per propeller M1..M4
+  bool controller_ran = false;
+  unsigned control_flags = 0;  // ControlFlag bits of the law (0 when it did not run)
+  unsigned alloc_flags = 0;    // AllocFlag bits
+  Wrench<Scalar> demand{}, achieved{};
+};
+
+class FlightController {
+ public:
+  explicit FlightController(const FcConfig& cfg);
+
+  // Inputs. `now_us` is the node's clock when the message was received; `source` its sender.
+  Rejection on_nav(uint8_t source, const dronecan::NavigationState& msg, uint64_t now_us);
+  Rejection on_setpoint(uint8_t source, const dronecan::TrajectorySetpoint& msg, uint64_t now_us);
+  Rejection on_trajectory_command(uint8_t source, const dronecan::TrajectoryCommand& msg, uint64_t now_us);
+  Rejection on_arm_command(uint8_t source, const dronecan::ArmCommand& msg, uint64_t now_us);
+
+  /// One loop period at node time now_us: failsafe checks, then the law (when armed).
+  StepOutput step(uint64_t now_us);
+
+  FlightMode mode() const { return mode_; }
+  bool nav_fresh(uint64_t now_us) const;
+  bool setpoint_fresh(uint64_t now_us) const;
+  bool holding_last_setpoint() const { return holding_setpoint_; }
+  const FcCounters& counters() const { return counters_; }
+  const FcConfig& config() const { return cfg_; }
+
+ private:
+  using Law = TrackingController<Scalar, NitsmcInnerLoop<Scalar>>;
+  Rejection reject(Rejection r);
+  bool setpoint_in_envelope(const dronecan::TrajectorySetpoint& msg) const;
+  void arm(FlightMode mode, uint64_t now_us);
+  TrajectoryPoint<Scalar> reference(uint64_t now_us);
+
+  FcConfig cfg_;
+  Law law_;
+  FlightMode mode_ = FlightMode::Disarmed;
+  FcCounters counters_{};
+
+  bool have_nav_ = false;
+  uint64_t nav_rx_us_ = 0, nav_stamp_us_ = 0;
+  NavState<Scalar> nav_{};
+
+  bool have_setpoint_ = false;
+  uint64_t setpoint_rx_us_ = 0;
+  TrajectoryPoint<Scalar> setpoint_{};
+  bool holding_setpoint_ = false;
+
+  bool have_builtin_ = false;
+  BuiltinRun builtin_{};
+  TrajectoryPoint<Scalar> hold_{};
+
+  bool stepped_ = false;
+  uint64_t last_step_us_ = 0;
+  StepOutput last_output_{};
+};
+
+}  // namespace quv::fw

@@ -1,0 +1,113 @@
+#include "quv/fw/fc_node.hpp"
+
+#include "quv/dronecan/messages/esc_raw_command.hpp"
+#include "quv/dronecan/messages/esc_status.hpp"
+#include "quv/dronecan/messages/node_status.hpp"
+
+namespace quv::fw {
+
+using namespace quv::dronecan;
+
+uint16_t fc_status_code(const FlightController& fc, const StepOutput& last, uint64_t now_us) {
+  uint16_t code = static_cast<uint16_t>(fc.mode()) & 0x7u;
+  if (fc.nav_fresh(now_us)) code |= 1u << 3;
+  if (fc.setpoint_fresh(now_us)) code |= 1u << 4;
+  if (fc.holding_last_setpoint()) code |= 1u << 5;
+  if (last.alloc_flags & (kAllocThrustReduced | kAllocMomentsScaled)) code |= 1u << 6;
+  if (last.controller_ran && (last.control_flags & kCtrlRejected)) code |= 1u << 7;
+  code |= static_cast<uint16_t>((fc.counters().total_rejected() & 0xFFu) << 8);
+  return code;
+}
+
+FcNode::FcNode(hal::CanPort& port, const FcConfig& cfg)
+    : cfg_(cfg), node_(port, cfg.nodes.flight_controller), fc_(cfg) {
+  node_.subscribe<NavigationState>();
+  node_.subscribe<TrajectorySetpoint>();
+  node_.subscribe<TrajectoryCommand>();
+  node_.subscribe<ArmCommand>();
+  node_.subscribe<EscStatus>();
+}
+
+int FcNode::poll(uint64_t now_us) {
+  int navs = 0;
+  RxTransfer t;
+  while (node_.next_transfer(now_us, t)) {
+    const uint8_t src = t.source_node_id;
+    bool decoded = false;
+    switch (t.data_type_id) {
+      case NavigationState::kDataTypeId: {
+        NavigationState m;
+        if ((decoded = decode_transfer(t, m)) && fc_.on_nav(src, m, now_us) == Rejection::kNone) {
+          ++navs;
+          last_nav_stamp_us_ = m.timestamp_usec;
+        }
+        break;
+      }
+      case TrajectorySetpoint::kDataTypeId: {
+        TrajectorySetpoint m;
+        if ((decoded = decode_transfer(t, m))) fc_.on_setpoint(src, m, now_us);
+        break;
+      }
+      case TrajectoryCommand::kDataTypeId: {
+        TrajectoryCommand m;
+        if ((decoded = decode_transfer(t, m))) fc_.on_trajectory_command(src, m, now_us);
+        break;
+      }
+      case ArmCommand::kDataTypeId: {
+        ArmCommand m;
+        if ((decoded = decode_transfer(t, m))) fc_.on_arm_command(src, m, now_us);
+        break;
+      }
+      case EscStatus::kDataTypeId: {
+        EscStatus m;
+        if ((decoded = decode_transfer(t, m))) {
+          if (src != cfg_.nodes.escs || m.esc_index > 3) {
+            ++counters_.esc_status_rejected;
+          } else {
+            esc_rpm_[m.esc_index] = m.rpm;
+            ++counters_.esc_status_received;
+          }
+        }
+        break;
+      }
+      default:
+        decoded = true;
+        ++counters_.unexpected_type;
+    }
+    if (!decoded) ++counters_.undecodable;
+  }
+  return navs;
+}
+
+StepOutput FcNode::tick(uint64_t now_us) {
+  if (!booted_) {
+    boot_us_ = now_us;
+    booted_ = true;
+  }
+  const StepOutput out = fc_.step(now_us);
+  // Every period, armed or not: zero while disarmed, so the ESCs see a live, stopped command.
+  EscRawCommand cmd;
+  cmd.count = 4;
+  for (int i = 0; i < 4; ++i) cmd.cmd[i] = out.raw[i];
+  node_.publish(cmd, kPrioEscCommand);
+
+  const bool mode_changed = fc_.mode() != last_mode_;
+  if (mode_changed || !status_sent_ || now_us - last_status_us_ >= 1000000) send_node_status(now_us, out);
+  last_mode_ = fc_.mode();
+  return out;
+}
+
+void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
+  NodeStatus s;
+  s.uptime_sec = static_cast<uint32_t>((now_us - boot_us_) / 1000000);
+  const bool failsafe = fc_.mode() == FlightMode::FailsafeNav;
+  const bool warning = fc_.holding_last_setpoint() || (last.controller_ran && (last.control_flags & kCtrlRejected));
+  s.health = failsafe ? NodeStatus::kHealthError : (warning ? NodeStatus::kHealthWarning : NodeStatus::kHealthOk);
+  s.mode = NodeStatus::kModeOperational;
+  s.vendor_specific_status_code = fc_status_code(fc_, last, now_us);
+  node_.publish(s, kPrioNodeStatus);
+  last_status_us_ = now_us;
+  status_sent_ = true;
+}
+
+}  // namespace quv::fw

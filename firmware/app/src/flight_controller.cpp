@@ -1,0 +1,207 @@
+#include "quv/fw/flight_controller.hpp"
+
+#include <cmath>
+
+namespace quv::fw {
+
+const char* flight_mode_name(FlightMode m) {
+  switch (m) {
+    case FlightMode::Disarmed: return "disarmed";
+    case FlightMode::Hold: return "hold";
+    case FlightMode::TrackSetpoint: return "track-setpoint";
+    case FlightMode::TrackBuiltin: return "track-builtin";
+    case FlightMode::FailsafeNav: return "failsafe-nav";
+  }
+  return "?";
+}
+
+const char* rejection_name(Rejection r) {
+  switch (r) {
+    case Rejection::kNone: return "none";
+    case Rejection::kNavFromUnknownNode: return "nav_from_unknown_node";
+    case Rejection::kNavNonFinite: return "nav_non_finite";
+    case Rejection::kNavAttitude: return "nav_attitude";
+    case Rejection::kNavOutOfOrder: return "nav_out_of_order";
+    case Rejection::kSetpointFromUnknownNode: return "setpoint_from_unknown_node";
+    case Rejection::kSetpointNonFinite: return "setpoint_non_finite";
+    case Rejection::kSetpointOutsideEnvelope: return "setpoint_outside_envelope";
+    case Rejection::kCommandFromUnknownNode: return "command_from_unknown_node";
+    case Rejection::kCommandNotForUs: return "command_not_for_us";
+    case Rejection::kCommandInvalid: return "command_invalid";
+    case Rejection::kArmWithoutFreshNav: return "arm_without_fresh_nav";
+    case Rejection::kArmWithoutTrajectory: return "arm_without_trajectory";
+    case Rejection::kCount: break;
+  }
+  return "?";
+}
+
+uint32_t FcCounters::total_rejected() const {
+  uint32_t n = 0;
+  for (int i = 1; i < kRejectionCount; ++i)
+    if (i != static_cast<int>(Rejection::kCommandNotForUs)) n += rejected[i];
+  return n;
+}
+
+namespace {
+bool all_finite(const float* v, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+float norm3(const float v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+bool is_armed(FlightMode m) { return m == FlightMode::Hold || m == FlightMode::TrackSetpoint || m == FlightMode::TrackBuiltin; }
+}  // namespace
+
+FlightController::FlightController(const FcConfig& cfg) : cfg_(cfg), law_(cfg.controller, cfg.gains) {}
+
+Rejection FlightController::reject(Rejection r) {
+  ++counters_.rejected[static_cast<int>(r)];
+  return r;
+}
+
+bool FlightController::nav_fresh(uint64_t now_us) const {
+  return have_nav_ && now_us >= nav_rx_us_ && now_us - nav_rx_us_ <= cfg_.nav_timeout_us;
+}
+
+bool FlightController::setpoint_fresh(uint64_t now_us) const {
+  return have_setpoint_ && now_us >= setpoint_rx_us_ && now_us - setpoint_rx_us_ <= cfg_.setpoint_timeout_us;
+}
+
+Rejection FlightController::on_nav(uint8_t source, const dronecan::NavigationState& m, uint64_t now_us) {
+  if (source != cfg_.nodes.navigation) return reject(Rejection::kNavFromUnknownNode);
+  const float v[10] = {m.xi, m.eta, m.zeta, m.phi, m.theta, m.u, m.v, m.w, m.p, m.q};
+  if (!all_finite(v, 10)) return reject(Rejection::kNavNonFinite);
+  if (!nav_state_valid(NavState<Scalar>{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]},
+                       cfg_.controller.max_attitude))
+    return reject(Rejection::kNavAttitude);
+  if (have_nav_ && m.timestamp_usec < nav_stamp_us_) return reject(Rejection::kNavOutOfOrder);
+  nav_ = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]};
+  nav_stamp_us_ = m.timestamp_usec;
+  nav_rx_us_ = now_us;
+  have_nav_ = true;
+  ++counters_.nav_accepted;
+  return Rejection::kNone;
+}
+
+bool FlightController::setpoint_in_envelope(const dronecan::TrajectorySetpoint& m) const {
+  for (float p : m.position)
+    if (std::fabs(p) > cfg_.envelope.max_abs_position_m) return false;
+  return norm3(m.velocity) <= cfg_.envelope.max_speed_m_s && norm3(m.acceleration) <= cfg_.envelope.max_accel_m_s2;
+}
+
+Rejection FlightController::on_setpoint(uint8_t source, const dronecan::TrajectorySetpoint& m, uint64_t now_us) {
+  if (!cfg_.nodes.is_commander(source)) return reject(Rejection::kSetpointFromUnknownNode);
+  if (!all_finite(m.position, 3) || !all_finite(m.velocity, 3) || !all_finite(m.acceleration, 3))
+    return reject(Rejection::kSetpointNonFinite);
+  if (!setpoint_in_envelope(m)) return reject(Rejection::kSetpointOutsideEnvelope);
+  for (int i = 0; i < 3; ++i) {
+    setpoint_.pos[i] = m.position[i];
+    setpoint_.vel[i] = m.velocity[i];
+    setpoint_.acc[i] = m.acceleration[i];
+  }
+  have_setpoint_ = true;
+  setpoint_rx_us_ = now_us;
+  holding_setpoint_ = false;
+  ++counters_.setpoints_accepted;
+  return Rejection::kNone;
+}
+
+Rejection FlightController::on_trajectory_command(uint8_t source, const dronecan::TrajectoryCommand& m,
+                                                  uint64_t now_us) {
+  if (!cfg_.nodes.is_commander(source)) return reject(Rejection::kCommandFromUnknownNode);
+  const bool kind_ok = m.kind <= dronecan::TrajectoryCommand::kKindDepth;
+  const bool scales_ok = std::isfinite(m.amplitude_scale) && m.amplitude_scale > 0 &&
+                         std::isfinite(m.frequency_scale) && m.frequency_scale > 0;
+  // An offset beyond a day is a unit mistake, not a plan.
+  const bool offset_ok = std::isfinite(m.start_offset_s) && std::fabs(m.start_offset_s) <= 86400.0f;
+  if (!kind_ok || !scales_ok || !offset_ok) return reject(Rejection::kCommandInvalid);
+  const int64_t offset_us = static_cast<int64_t>(double(m.start_offset_s) * 1e6);
+  const int64_t start = static_cast<int64_t>(now_us) + offset_us;
+  builtin_ = {static_cast<BuiltinTrajectory>(m.kind), start > 0 ? static_cast<uint64_t>(start) : 0,
+              m.amplitude_scale, m.frequency_scale};
+  have_builtin_ = true;
+  ++counters_.commands_accepted;
+  return Rejection::kNone;
+}
+
+Rejection FlightController::on_arm_command(uint8_t source, const dronecan::ArmCommand& m, uint64_t now_us) {
+  if (!cfg_.nodes.is_commander(source)) return reject(Rejection::kCommandFromUnknownNode);
+  if (m.target_node_id != cfg_.nodes.flight_controller) return reject(Rejection::kCommandNotForUs);
+  if (m.mode > dronecan::ArmCommand::kModeTrackBuiltin) return reject(Rejection::kCommandInvalid);
+  if (m.mode == dronecan::ArmCommand::kModeDisarmed) {
+    mode_ = FlightMode::Disarmed;
+    ++counters_.commands_accepted;
+    return Rejection::kNone;
+  }
+  if (!nav_fresh(now_us)) return reject(Rejection::kArmWithoutFreshNav);
+  if (m.mode == dronecan::ArmCommand::kModeTrackBuiltin && !have_builtin_) return reject(Rejection::kArmWithoutTrajectory);
+  arm(static_cast<FlightMode>(m.mode), now_us);
+  ++counters_.commands_accepted;
+  return Rejection::kNone;
+}
+
+void FlightController::arm(FlightMode mode, uint64_t) {
+  if (!is_armed(mode_)) {
+    // From disarmed or failsafe: a fresh law (no integral or filter state from before).
+    law_.reset();
+    stepped_ = false;
+    hold_ = hold_point(nav_.xi, nav_.eta, nav_.zeta);
+  }
+  if (mode == FlightMode::Hold) hold_ = hold_point(nav_.xi, nav_.eta, nav_.zeta);
+  holding_setpoint_ = false;
+  mode_ = mode;
+}
+
+TrajectoryPoint<Scalar> FlightController::reference(uint64_t now_us) {
+  switch (mode_) {
+    case FlightMode::TrackBuiltin: return builtin_point(builtin_, now_us);
+    case FlightMode::TrackSetpoint:
+      if (setpoint_fresh(now_us)) return setpoint_;
+      if (!have_setpoint_) return hold_;
+      // Setpoints stopped: hold the last one's position (no velocity, no acceleration).
+      if (!holding_setpoint_) ++counters_.setpoint_hold_entries;
+      holding_setpoint_ = true;
+      return hold_point(setpoint_.pos[0], setpoint_.pos[1], setpoint_.pos[2]);
+    default: return hold_;
+  }
+}
+
+StepOutput FlightController::step(uint64_t now_us) {
+  if (is_armed(mode_) && !nav_fresh(now_us)) {
+    mode_ = FlightMode::FailsafeNav;
+    ++counters_.failsafe_entries;
+  }
+  if (!is_armed(mode_)) {
+    stepped_ = false;
+    last_output_ = StepOutput{};
+    return last_output_;
+  }
+  // A repeated time (lockstep with simulated time standing still) repeats the last command.
+  if (stepped_ && now_us <= last_step_us_) return last_output_;
+  const Scalar dt_s = stepped_ ? Scalar(double(now_us - last_step_us_) * 1e-6) : Scalar(1.0 / cfg_.loop_hz);
+
+  StepOutput out;
+  const ControlOutput<Scalar> c = law_.step(nav_, reference(now_us), dt_s);
+  ++counters_.control_steps;
+  out.controller_ran = true;
+  out.control_flags = c.flags;
+  out.demand = c.U_demand;
+  if (!c.ok()) {
+    ++counters_.controller_rejected_steps;
+  } else {
+    const AllocationResult<Scalar> a = allocate(c.U, cfg_.thrusters);
+    out.alloc_flags = a.flags;
+    if (a.ok()) {
+      for (int i = 0; i < 4; ++i) out.raw[i] = omega_to_raw(cfg_.thrusters, a.omega[i]);
+      out.achieved = a.achieved;
+      law_.report_achieved(a.achieved);
+      if (a.saturated()) ++counters_.allocation_saturated_steps;
+    }
+  }
+  last_step_us_ = now_us;
+  stepped_ = true;
+  last_output_ = out;
+  return out;
+}
+
+}  // namespace quv::fw

@@ -1,0 +1,28 @@
+#include "quv/fw/reference_source.hpp"
+
+namespace quv::fw {
+
+TrajectoryPoint<Scalar> builtin_point(const BuiltinRun& run, uint64_t now_us) {
+  // Before the start time the trajectory waits at its start point (t clamps to 0).
+  const double t_s = now_us > run.start_us ? double(now_us - run.start_us) * 1e-6 : 0.0;
+  const Scalar s = Scalar(t_s) * run.rate;
+  const TrajectoryPoint<Scalar> origin = builtin_trajectory(run.kind, Scalar(0));
+  const TrajectoryPoint<Scalar> p = builtin_trajectory(run.kind, s);
+  TrajectoryPoint<Scalar> out{};
+  for (int i = 0; i < 3; ++i) {
+    out.pos[i] = origin.pos[i] + run.amplitude * (p.pos[i] - origin.pos[i]);
+    out.vel[i] = run.amplitude * run.rate * p.vel[i];
+    out.acc[i] = run.amplitude * run.rate * run.rate * p.acc[i];
+  }
+  return out;
+}
+
+TrajectoryPoint<Scalar> hold_point(Scalar xi, Scalar eta, Scalar zeta) {
+  TrajectoryPoint<Scalar> p{};
+  p.pos[0] = xi;
+  p.pos[1] = eta;
+  p.pos[2] = zeta;
+  return p;
+}
+
+}  // namespace quv::fw

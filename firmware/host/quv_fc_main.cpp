@@ -1,0 +1,141 @@
+// quv-fc, host target: the flight-controller app on a Linux SocketCAN interface. The same app
+// code (firmware/app) runs on the MCU; this file only supplies the port, the clock and the loop.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "quv/fw/fc_node.hpp"
+#include "quv/hal/candump_log.hpp"
+#include "quv/hal/posix_time.hpp"
+#include "quv/hal/socketcan_port.hpp"
+
+using namespace quv;
+
+namespace {
+
+void print_status(const fw::FcNode& node, uint64_t now_us) {
+  const fw::FlightController& fc = node.controller();
+  const fw::FcCounters& c = fc.counters();
+  std::fprintf(stderr, "quv-fc: t=%.3f s mode=%s nav=%u setpoints=%u commands=%u steps=%u rejected=%u", now_us * 1e-6,
+               fw::flight_mode_name(fc.mode()), c.nav_accepted, c.setpoints_accepted, c.commands_accepted,
+               c.control_steps, c.total_rejected());
+  for (int i = 1; i < fw::kRejectionCount; ++i)
+    if (c.rejected[i]) std::fprintf(stderr, " %s=%u", fw::rejection_name(static_cast<fw::Rejection>(i)), c.rejected[i]);
+  const auto& rx = node.node().rx_stats();
+  std::fprintf(stderr, " bus_rejected=%u", rx.total_rejected());
+  for (size_t i = 0; i < dronecan::kRxRejectCount; ++i)
+    if (rx.rejected[i]) std::fprintf(stderr, " %s=%u", dronecan::rx_reject_name(static_cast<dronecan::RxReject>(i)), rx.rejected[i]);
+  const hal::CanPortStats ps = node.node().port_stats();
+  std::fprintf(stderr, " error_frames=%llu tx_dropped=%llu failsafes=%u\n", (unsigned long long)ps.error_frames,
+               (unsigned long long)ps.tx_dropped, c.failsafe_entries);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quv-fc: flight controller for the quadrotor underwater vehicle (host target, SocketCAN)"};
+  std::string iface, log_path;
+  int node_id = 10, nav_node = 20, esc_node = 20;
+  std::vector<int> commanders{100};
+  double rate_hz = 100.0, duration_s = 0.0, status_every_s = 5.0, lockstep_timeout_s = 5.0;
+  bool lockstep = false;
+  app.add_option("--can", iface, "CAN interface, e.g. vcan0 or can0")->required();
+  app.add_option("--node-id", node_id, "this node's DroneCAN node ID")->check(CLI::Range(1, 127))->capture_default_str();
+  app.add_option("--nav-node", nav_node, "node whose NavigationState is used")->check(CLI::Range(1, 127))->capture_default_str();
+  app.add_option("--esc-node", esc_node, "node whose ESC Status is used")->check(CLI::Range(1, 127))->capture_default_str();
+  app.add_option("--commander", commanders, "node(s) allowed to send setpoints and commands (up to 4)")
+      ->check(CLI::Range(1, 127))->capture_default_str();
+  app.add_option("--rate", rate_hz, "control loop rate, Hz")->check(CLI::Range(1.0, 2000.0))->capture_default_str();
+  app.add_flag("--lockstep", lockstep, "step once per navigation state, with its timestamp as the time");
+  app.add_option("--lockstep-timeout", lockstep_timeout_s, "lockstep: give up after this long without a navigation state, s")
+      ->capture_default_str();
+  app.add_option("--duration", duration_s, "exit after this much node time, s (0: run until SIGINT)")->capture_default_str();
+  app.add_option("--log", log_path, "write the bus traffic to FILE in candump log format");
+  app.add_option("--status-every", status_every_s, "print a status line every S wall seconds (0: only at exit)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (commanders.size() > 4) {
+    std::fprintf(stderr, "quv-fc: error: at most 4 --commander nodes\n");
+    return 2;
+  }
+
+  hal::SocketCanPort can(iface);
+  if (!can.ok()) {
+    std::fprintf(stderr, "quv-fc: error: %s\n", can.error().c_str());
+    return 1;
+  }
+  hal::MonotonicClock wall;
+  hal::SimulatedClock sim;
+  const hal::Clock& clock = lockstep ? static_cast<const hal::Clock&>(sim) : wall;
+  std::unique_ptr<hal::CandumpLogPort> logged;
+  hal::CanPort* port = &can;
+  if (!log_path.empty()) {
+    logged = std::make_unique<hal::CandumpLogPort>(can, clock, log_path, iface);
+    if (!logged->ok()) {
+      std::fprintf(stderr, "quv-fc: error: cannot write log %s\n", log_path.c_str());
+      return 1;
+    }
+    port = logged.get();
+  }
+
+  fw::FcConfig cfg = fw::default_fc_config();
+  cfg.nodes.flight_controller = static_cast<uint8_t>(node_id);
+  cfg.nodes.navigation = static_cast<uint8_t>(nav_node);
+  cfg.nodes.escs = static_cast<uint8_t>(esc_node);
+  for (size_t i = 0; i < 4; ++i) cfg.nodes.commanders[i] = i < commanders.size() ? uint8_t(commanders[i]) : 0;
+  cfg.loop_hz = rate_hz;
+  fw::FcNode node(*port, cfg);
+  hal::install_stop_handlers();
+
+  const uint64_t start_wall = wall.now_us();
+  uint64_t next_status = start_wall + uint64_t(status_every_s * 1e6);
+  const uint64_t end_us = duration_s > 0 ? uint64_t(duration_s * 1e6) : 0;
+  int rc = 0;
+  if (lockstep) {
+    // The plant's time: one control step per new navigation state, at its timestamp.
+    uint64_t last_nav_wall = wall.now_us();
+    while (!hal::stop_requested()) {
+      hal::wait_readable(can.native_handle(), 100);
+      if (node.poll(sim.now_us()) > 0) {
+        sim.set(node.last_nav_stamp_us());
+        node.tick(sim.now_us());
+        last_nav_wall = wall.now_us();
+        if (end_us && sim.now_us() >= end_us) break;
+      } else if (wall.now_us() - last_nav_wall > uint64_t(lockstep_timeout_s * 1e6)) {
+        std::fprintf(stderr, "quv-fc: error: lockstep: no navigation state for %.1f s\n", lockstep_timeout_s);
+        rc = 1;
+        break;
+      }
+      if (status_every_s > 0 && wall.now_us() >= next_status) {
+        print_status(node, sim.now_us());
+        next_status += uint64_t(status_every_s * 1e6);
+      }
+    }
+  } else {
+    // An absolute schedule: period k starts at start + k T, whatever the previous one took.
+    const uint64_t period_us = uint64_t(1e6 / rate_hz);
+    uint64_t next = wall.now_us();
+    uint32_t overruns = 0;
+    while (!hal::stop_requested()) {
+      const uint64_t now = wall.now_us();
+      node.poll(now);
+      node.tick(now);
+      if (end_us && now - start_wall >= end_us) break;
+      next += period_us;
+      if (wall.now_us() > next + period_us) {  // more than a period late: count it, do not burst
+        ++overruns;
+        next = wall.now_us();
+      }
+      hal::sleep_until_us(next);
+      if (status_every_s > 0 && wall.now_us() >= next_status) {
+        print_status(node, now - start_wall);
+        next_status += uint64_t(status_every_s * 1e6);
+      }
+    }
+    if (overruns) std::fprintf(stderr, "quv-fc: %u loop overruns\n", overruns);
+  }
+  print_status(node, lockstep ? sim.now_us() : wall.now_us() - start_wall);
+  return rc;
+}
