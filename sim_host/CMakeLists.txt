@@ -6,6 +6,7 @@ add_library(quv_sim STATIC
   src/params_json.cpp
   src/run_output.cpp
   src/replay.cpp
+  src/csv_columns.cpp
   src/paper_report.cpp
   src/thrusters.cpp
   src/actuated_plant.cpp

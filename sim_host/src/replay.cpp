@@ -6,78 +6,26 @@
 #include <fstream>
 #include <sstream>
 
+#include "quv/sim/csv_columns.hpp"
 #include "quv/sim/rk4.hpp"
 
 namespace quv::sim {
 
-namespace {
-
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, sep)) {
-    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
-    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
-    out.push_back(cell);
-  }
-  if (!line.empty() && line.back() == sep) out.emplace_back();
-  return out;
-}
-
-// A whole cell as a finite number, or false.
-bool parse_number(const std::string& cell, double& out) {
-  if (cell.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(cell.c_str(), &end);
-  return end == cell.c_str() + cell.size() && std::isfinite(out);
-}
-
-}  // namespace
-
 std::string read_input_csv(const std::string& path, std::vector<InputRow>& rows) {
-  std::ifstream in(path);
-  if (!in) return "cannot open input file " + path;
-  std::string line;
-  if (!std::getline(in, line)) return path + " is empty (expected a header with t,U1,U2,U3)";
-  const std::vector<std::string> header = split(line, ',');
-  int col[4] = {-1, -1, -1, -1};
-  const char* names[4] = {"t", "U1", "U2", "U3"};
-  for (size_t i = 0; i < header.size(); ++i)
-    for (int k = 0; k < 4; ++k)
-      if (header[i] == names[k]) col[k] = static_cast<int>(i);
-  for (int k = 0; k < 4; ++k)
-    if (col[k] < 0) return path + ": header has no column " + names[k] + " (expected t,U1,U2,U3)";
-
+  std::vector<std::vector<double>> table;
+  if (std::string err = read_csv_columns(path, {"t", "U1", "U2", "U3"}, {}, table); !err.empty()) return err;
+  if (table.size() < 2) return path + ": needs at least two rows of inputs";
   rows.clear();
-  for (int line_no = 2; std::getline(in, line); ++line_no) {
-    if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = split(line, ',');
-    double v[4];
-    for (int k = 0; k < 4; ++k) {
-      if (static_cast<size_t>(col[k]) >= cells.size() || !parse_number(cells[col[k]], v[k])) {
-        std::ostringstream s;
-        s << path << " line " << line_no << ": column " << names[k] << " is not a finite number";
-        return s.str();
-      }
-    }
-    if (!rows.empty() && !(v[0] > rows.back().t_s)) {
-      std::ostringstream s;
-      s << path << " line " << line_no << ": t = " << v[0] << " does not increase";
-      return s.str();
-    }
-    rows.push_back({v[0], {v[1], v[2], v[3]}});
-  }
-  if (rows.size() < 2) return path + ": needs at least two rows of inputs";
+  for (const auto& r : table) rows.push_back({r[0], {r[1], r[2], r[3]}});
   return "";
 }
 
 std::string parse_initial_state(const std::string& text, NavState<double>& x0) {
-  const std::vector<std::string> cells = split(text, ',');
+  const std::vector<std::string> cells = split_cells(text, ',');
   if (cells.size() != 10) return "--x0 needs 10 comma-separated numbers xi,eta,zeta,phi,theta,u,v,w,p,q";
   double v[10];
   for (int i = 0; i < 10; ++i)
-    if (!parse_number(cells[i], v[i])) return "--x0 element " + std::to_string(i + 1) + " is not a finite number";
+    if (!parse_finite(cells[i], v[i])) return "--x0 element " + std::to_string(i + 1) + " is not a finite number";
   if (std::fabs(v[3]) >= M_PI / 2 || std::fabs(v[4]) >= M_PI / 2) return "--x0: |phi| and |theta| must be below pi/2";
   x0 = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]};
   return "";

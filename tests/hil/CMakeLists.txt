@@ -1,0 +1,16 @@
+# Host-in-the-loop: quv-plant, quv-fc and quv-cmd as separate processes over SocketCAN vcan0 (in a
+# throwaway VM where this kernel has no CAN), compared with the in-process simulation.
+add_executable(hil-compare hil_compare.cpp)
+target_link_libraries(hil-compare PRIVATE quv_sim)
+
+# 200 s of the helix. Tolerance 0.05 m over the run, 0.001 m after 100 s: the app computes in
+# float (as on the MCU) and the bus carries float32, the in-process run is double; the two part
+# by up to 3.9 cm in the saturated first seconds and by under 0.2 mm after 100 s (measured,
+# docs/bus.md). test_bus_in_the_loop gives the same figures to the last digit without a kernel.
+add_test(NAME hil.helix_lockstep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} helix 200 0.05 0.001)
+set_tests_properties(hil.helix_lockstep PROPERTIES LABELS hil TIMEOUT 1300)
+
+# The same app and plant node over the in-process loopback bus (no kernel CAN needed).
+quv_test(test_bus_in_the_loop closed-loop test_bus_in_the_loop.cpp)
+target_link_libraries(test_bus_in_the_loop PRIVATE quv_fw_app quv_sim_node quv_hal_loopback)

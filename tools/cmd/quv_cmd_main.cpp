@@ -1,0 +1,213 @@
+// quv-cmd: the operator's tool on the bus. Arms and disarms the flight controller, starts a
+// built-in trajectory, streams setpoints from a CSV, and reads the controller's status. It
+// confirms an arm or disarm by the mode the flight controller reports in its NodeStatus,
+// never by assuming the command was taken.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "quv/dronecan/messages/node_status.hpp"
+#include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_trajectory_command.hpp"
+#include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
+#include "quv/hal/dronecan_node.hpp"
+#include "quv/hal/posix_time.hpp"
+#include "quv/hal/socketcan_port.hpp"
+#include "quv/sim/csv_columns.hpp"
+
+using namespace quv;
+using namespace quv::dronecan;
+
+namespace {
+
+constexpr uint8_t kPrioCommand = 6;
+constexpr uint8_t kPrioSetpoint = 10;
+const char* const kModeNames[] = {"disarmed", "hold", "track-setpoint", "track-builtin", "failsafe-nav"};
+
+int fail(int code, const std::string& msg) {
+  std::fprintf(stderr, "quv-cmd: error: %s\n", msg.c_str());
+  return code;
+}
+
+struct FcStatus {
+  bool seen = false;
+  NodeStatus msg;
+  int mode() const { return msg.vendor_specific_status_code & 0x7; }
+  int rejected() const { return msg.vendor_specific_status_code >> 8; }
+};
+
+class Link {
+ public:
+  Link(hal::SocketCanPort& can, uint8_t node_id, uint8_t fc_node) : can_(can), node_(can, node_id), fc_node_(fc_node) {
+    node_.subscribe<NodeStatus>();
+  }
+  template <class T> bool send(const T& msg, uint8_t prio) { return node_.publish(msg, prio); }
+  // Reads what arrived within wait_ms; returns the latest flight-controller status.
+  const FcStatus& pump(int wait_ms) {
+    hal::wait_readable(can_.native_handle(), wait_ms);
+    RxTransfer t;
+    while (node_.next_transfer(clock_.now_us(), t)) {
+      NodeStatus s;
+      if (t.source_node_id == fc_node_ && decode_transfer(t, s)) {
+        status_.msg = s;
+        status_.seen = true;
+      }
+    }
+    return status_;
+  }
+  uint64_t now_us() const { return clock_.now_us(); }
+
+ private:
+  hal::SocketCanPort& can_;
+  hal::DronecanNode node_;
+  uint8_t fc_node_;
+  hal::MonotonicClock clock_;
+  FcStatus status_;
+};
+
+const char* mode_name(int m) { return m >= 0 && m <= 4 ? kModeNames[m] : "?"; }
+
+// Sends the ArmCommand until the flight controller reports `mode`, or the timeout passes.
+int command_mode(Link& link, uint8_t fc_node, uint8_t mode, double timeout_s) {
+  ArmCommand cmd;
+  cmd.target_node_id = fc_node;
+  cmd.mode = mode;
+  const uint64_t deadline = link.now_us() + uint64_t(timeout_s * 1e6);
+  int rejected_before = -1;
+  uint64_t next_send = 0;
+  while (link.now_us() < deadline) {
+    if (link.now_us() >= next_send) {
+      if (!link.send(cmd, kPrioCommand)) return fail(1, "the CAN port refused the frame");
+      next_send = link.now_us() + 250'000;
+    }
+    const FcStatus& s = link.pump(20);
+    if (!s.seen) continue;
+    if (rejected_before < 0) rejected_before = s.rejected();
+    if (s.mode() == mode) {
+      std::printf("flight controller %u is %s\n", fc_node, mode_name(mode));
+      return 0;
+    }
+  }
+  const FcStatus& s = link.pump(0);
+  if (!s.seen) return fail(1, "no NodeStatus from flight controller " + std::to_string(fc_node) + " (is quv-fc running?)");
+  return fail(1, std::string("flight controller stays ") + mode_name(s.mode()) + " instead of " + mode_name(mode) +
+                     "; its rejected-input count is " + std::to_string(s.rejected()) +
+                     " (see quv-fc's status line for the reason; arming needs a fresh navigation state)");
+}
+
+bool parse_kind(const std::string& name, uint8_t& kind) {
+  if (name == "helix") kind = TrajectoryCommand::kKindHelix;
+  else if (name == "aggressive") kind = TrajectoryCommand::kKindAggressive;
+  else if (name == "depth") kind = TrajectoryCommand::kKindDepth;
+  else return false;
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quv-cmd: arm, disarm, start a built-in trajectory or stream setpoints to quv-fc over CAN"};
+  app.require_subcommand(1);
+  std::string iface;
+  int node_id = 100, fc_node = 10;
+  double timeout_s = 3.0;
+  app.add_option("--can", iface, "CAN interface")->required();
+  app.add_option("--node-id", node_id, "this tool's node ID (quv-fc accepts commands from --commander nodes)")
+      ->check(CLI::Range(1, 127))->capture_default_str();
+  app.add_option("--fc-node", fc_node, "the flight controller's node ID")->check(CLI::Range(1, 127))->capture_default_str();
+  app.add_option("--timeout", timeout_s, "how long to wait for the flight controller to confirm, s")->capture_default_str();
+
+  std::string arm_mode = "builtin";
+  auto* arm = app.add_subcommand("arm", "arm into a mode and wait until the flight controller reports it");
+  arm->add_option("--mode", arm_mode, "hold | setpoint | builtin")->capture_default_str();
+  auto* disarm = app.add_subcommand("disarm", "stop the thrusters");
+
+  std::string trajectory = "helix";
+  double offset_s = 0.0, amplitude = 1.0, rate = 1.0;
+  auto add_traj = [&](CLI::App* c) {
+    c->add_option("--trajectory", trajectory, "helix | aggressive | depth")->capture_default_str();
+    c->add_option("--offset", offset_s, "start this long after reception, s")->capture_default_str();
+    c->add_option("--amplitude", amplitude, "scale of the displacement")->capture_default_str();
+    c->add_option("--rate", rate, "scale of the trajectory's time")->capture_default_str();
+  };
+  auto* start = app.add_subcommand("start", "start a built-in trajectory (then arm --mode builtin)");
+  add_traj(start);
+  auto* fly = app.add_subcommand("fly", "start a built-in trajectory and arm into it");
+  add_traj(fly);
+
+  std::string csv;
+  auto* sp = app.add_subcommand("setpoints", "stream quv.TrajectorySetpoint from a CSV at its own times (real time)");
+  sp->add_option("--csv", csv, "header t,xi,eta,zeta and optionally v_xi,v_eta,v_zeta,a_xi,a_eta,a_zeta")->required();
+  auto* status = app.add_subcommand("status", "print the flight controller's status once");
+  CLI11_PARSE(app, argc, argv);
+
+  uint8_t kind = 0;
+  if ((*start || *fly) && !parse_kind(trajectory, kind))
+    return fail(2, "unknown trajectory '" + trajectory + "' (expected helix, aggressive or depth)");
+  if ((*start || *fly) && !(std::isfinite(amplitude) && amplitude > 0 && std::isfinite(rate) && rate > 0 && std::isfinite(offset_s)))
+    return fail(2, "--amplitude and --rate must be positive, --offset finite");
+  std::vector<std::vector<double>> rows;
+  if (*sp) {
+    if (std::string err = sim::read_csv_columns(csv, {"t", "xi", "eta", "zeta"},
+                                                {"v_xi", "v_eta", "v_zeta", "a_xi", "a_eta", "a_zeta"}, rows);
+        !err.empty())
+      return fail(2, err);
+    if (rows.empty()) return fail(2, csv + " has no setpoints");
+  }
+
+  hal::SocketCanPort can(iface);
+  if (!can.ok()) return fail(1, can.error());
+  Link link(can, uint8_t(node_id), uint8_t(fc_node));
+
+  if (*arm) {
+    const uint8_t m = arm_mode == "hold" ? ArmCommand::kModeArmedHold
+                      : arm_mode == "setpoint" ? ArmCommand::kModeTrackSetpoint
+                      : arm_mode == "builtin" ? ArmCommand::kModeTrackBuiltin : 255;
+    if (m == 255) return fail(2, "unknown mode '" + arm_mode + "' (expected hold, setpoint or builtin)");
+    return command_mode(link, uint8_t(fc_node), m, timeout_s);
+  }
+  if (*disarm) return command_mode(link, uint8_t(fc_node), ArmCommand::kModeDisarmed, timeout_s);
+  if (*start || *fly) {
+    TrajectoryCommand c;
+    c.kind = kind;
+    c.start_offset_s = float(offset_s);
+    c.amplitude_scale = float(amplitude);
+    c.frequency_scale = float(rate);
+    if (!link.send(c, kPrioCommand)) return fail(1, "the CAN port refused the frame");
+    std::printf("started %s (offset %.3f s, amplitude x%.3f, rate x%.3f)\n", trajectory.c_str(), offset_s, amplitude, rate);
+    if (*start) return 0;
+    return command_mode(link, uint8_t(fc_node), ArmCommand::kModeTrackBuiltin, timeout_s);
+  }
+  if (*status) {
+    const uint64_t deadline = link.now_us() + uint64_t(std::max(timeout_s, 1.5) * 1e6);
+    while (link.now_us() < deadline) {
+      const FcStatus& s = link.pump(50);
+      if (!s.seen) continue;
+      const unsigned code = s.msg.vendor_specific_status_code;
+      std::printf("mode=%s health=%u uptime=%us nav_fresh=%u setpoint_fresh=%u holding=%u saturated=%u law_rejected=%u rejected_inputs=%u\n",
+                  mode_name(s.mode()), s.msg.health, s.msg.uptime_sec, (code >> 3) & 1, (code >> 4) & 1, (code >> 5) & 1,
+                  (code >> 6) & 1, (code >> 7) & 1, code >> 8);
+      return 0;
+    }
+    return fail(1, "no NodeStatus from flight controller " + std::to_string(fc_node));
+  }
+  // setpoints: in real time, at t0 + row time.
+  const uint64_t t0 = link.now_us();
+  for (const auto& r : rows) {
+    hal::sleep_until_us(t0 + uint64_t((r[0] - rows.front()[0]) * 1e6));
+    TrajectorySetpoint m;
+    m.timestamp_usec = link.now_us();
+    for (int i = 0; i < 3; ++i) {
+      m.position[i] = float(r[1 + i]);
+      m.velocity[i] = float(r[4 + i]);
+      m.acceleration[i] = float(r[7 + i]);
+    }
+    if (!link.send(m, kPrioSetpoint)) return fail(1, "the CAN port refused a setpoint frame");
+    link.pump(0);
+    if (hal::stop_requested()) break;
+  }
+  std::printf("sent %zu setpoints\n", rows.size());
+  return 0;
+}
