@@ -1,6 +1,6 @@
-# quv-bench: Google Benchmark figures for the control step, the plant step and whole runs.
-# Built by the default build; not a test.
+# quv-bench: Google Benchmark figures for the control step, the plant step, whole runs, and the
+# bus (codec, lockstep step over the loopback bus). Built by the default build; not a test.
 find_package(benchmark REQUIRED)
-add_executable(quv_bench bench_main.cpp)
-target_link_libraries(quv_bench PRIVATE quv_sim benchmark::benchmark)
+add_executable(quv_bench bench_main.cpp bench_bus.cpp)
+target_link_libraries(quv_bench PRIVATE quv_sim quv_sim_node quv_fw_app quv_hal_loopback benchmark::benchmark)
 set_target_properties(quv_bench PROPERTIES OUTPUT_NAME quv-bench)
