@@ -69,8 +69,20 @@ class Link {
 
 const char* mode_name(int m) { return m >= 0 && m <= 4 ? kModeNames[m] : "?"; }
 
-// Sends the ArmCommand until the flight controller reports `mode`, or the timeout passes.
-int command_mode(Link& link, uint8_t fc_node, uint8_t mode, double timeout_s) {
+// Commands sent before the flight controller is on the bus would be lost: wait for its first
+// NodeStatus.
+bool wait_for_fc(Link& link, double timeout_s) {
+  const uint64_t deadline = link.now_us() + uint64_t(timeout_s * 1e6);
+  while (link.now_us() < deadline)
+    if (link.pump(20).seen) return true;
+  return false;
+}
+
+// Sends the ArmCommand (after `before`, if given, every time) until the flight controller reports
+// `mode`, or the timeout passes. Repeating both is harmless: until the mode changes, a repeated
+// TrajectoryCommand only moves the trajectory's start to the latest one received.
+int command_mode(Link& link, uint8_t fc_node, uint8_t mode, double timeout_s,
+                 const TrajectoryCommand* before = nullptr) {
   ArmCommand cmd;
   cmd.target_node_id = fc_node;
   cmd.mode = mode;
@@ -79,6 +91,7 @@ int command_mode(Link& link, uint8_t fc_node, uint8_t mode, double timeout_s) {
   uint64_t next_send = 0;
   while (link.now_us() < deadline) {
     if (link.now_us() >= next_send) {
+      if (before && !link.send(*before, kPrioCommand)) return fail(1, "the CAN port refused the frame");
       if (!link.send(cmd, kPrioCommand)) return fail(1, "the CAN port refused the frame");
       next_send = link.now_us() + 250'000;
     }
@@ -160,6 +173,9 @@ int main(int argc, char** argv) {
   hal::SocketCanPort can(iface);
   if (!can.ok()) return fail(1, can.error());
   Link link(can, uint8_t(node_id), uint8_t(fc_node));
+  if (!*sp && !wait_for_fc(link, timeout_s))
+    return fail(1, "no NodeStatus from flight controller " + std::to_string(fc_node) + " within " +
+                       std::to_string(timeout_s) + " s (is quv-fc running on " + iface + "?)");
 
   if (*arm) {
     const uint8_t m = arm_mode == "hold" ? ArmCommand::kModeArmedHold
@@ -175,10 +191,12 @@ int main(int argc, char** argv) {
     c.start_offset_s = float(offset_s);
     c.amplitude_scale = float(amplitude);
     c.frequency_scale = float(rate);
+    std::printf("starting %s (offset %.3f s, amplitude x%.3f, rate x%.3f)\n", trajectory.c_str(), offset_s, amplitude,
+                rate);
+    if (*fly) return command_mode(link, uint8_t(fc_node), ArmCommand::kModeTrackBuiltin, timeout_s, &c);
+    // start alone has no acknowledgement of its own: arming into track-builtin confirms it.
     if (!link.send(c, kPrioCommand)) return fail(1, "the CAN port refused the frame");
-    std::printf("started %s (offset %.3f s, amplitude x%.3f, rate x%.3f)\n", trajectory.c_str(), offset_s, amplitude, rate);
-    if (*start) return 0;
-    return command_mode(link, uint8_t(fc_node), ArmCommand::kModeTrackBuiltin, timeout_s);
+    return 0;
   }
   if (*status) {
     const uint64_t deadline = link.now_us() + uint64_t(std::max(timeout_s, 1.5) * 1e6);

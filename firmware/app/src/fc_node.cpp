@@ -26,6 +26,7 @@ FcNode::FcNode(hal::CanPort& port, const FcConfig& cfg)
   node_.subscribe<TrajectoryCommand>();
   node_.subscribe<ArmCommand>();
   node_.subscribe<EscStatus>();
+  node_.subscribe<NodeStatus>();  // the other nodes' heartbeats: counted, so they are not "unknown"
 }
 
 int FcNode::poll(uint64_t now_us) {
@@ -70,6 +71,11 @@ int FcNode::poll(uint64_t now_us) {
         }
         break;
       }
+      case NodeStatus::kDataTypeId: {
+        NodeStatus m;
+        if ((decoded = decode_transfer(t, m))) ++counters_.peer_status_received;
+        break;
+      }
       default:
         decoded = true;
         ++counters_.unexpected_type;
@@ -91,8 +97,14 @@ StepOutput FcNode::tick(uint64_t now_us) {
   for (int i = 0; i < 4; ++i) cmd.cmd[i] = out.raw[i];
   node_.publish(cmd, kPrioEscCommand);
 
+  // NodeStatus at 1 Hz; at once on a mode change; and when inputs were rejected, after at least
+  // kStatusMinTicks steps (ticks, not time: in lockstep before the start, time stands still).
   const bool mode_changed = fc_.mode() != last_mode_;
-  if (mode_changed || !status_sent_ || now_us - last_status_us_ >= 1000000) send_node_status(now_us, out);
+  const bool new_rejections = fc_.counters().total_rejected() != rejected_at_status_;
+  ++ticks_since_status_;
+  if (mode_changed || !status_sent_ || now_us - last_status_us_ >= 1000000 ||
+      (new_rejections && ticks_since_status_ >= kStatusMinTicks))
+    send_node_status(now_us, out);
   last_mode_ = fc_.mode();
   return out;
 }
@@ -108,6 +120,8 @@ void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
   node_.publish(s, kPrioNodeStatus);
   last_status_us_ = now_us;
   status_sent_ = true;
+  ticks_since_status_ = 0;
+  rejected_at_status_ = fc_.counters().total_rejected();
 }
 
 }  // namespace quv::fw

@@ -22,6 +22,7 @@ uint16_t fc_status_code(const FlightController& fc, const StepOutput& last, uint
 struct FcNodeCounters {
   uint32_t esc_status_received = 0;
   uint32_t esc_status_rejected = 0;  // from a node other than the ESCs', or an index beyond 3
+  uint32_t peer_status_received = 0; // NodeStatus of the other nodes
   uint32_t undecodable = 0;          // a complete transfer whose payload did not decode
   uint32_t unexpected_type = 0;      // subscribed but not handled (none today)
 };
@@ -34,7 +35,7 @@ class FcNode {
   /// host loop steps once per new one).
   int poll(uint64_t now_us);
   /// One control period: step the controller, send the ESC command, and the NodeStatus when due
-  /// (1 Hz, and at once on a mode change).
+  /// (1 Hz, at once on a mode change, and within 10 steps of a rejected input).
   StepOutput tick(uint64_t now_us);
 
   const FlightController& controller() const { return fc_; }
@@ -55,6 +56,9 @@ class FcNode {
   uint64_t boot_us_ = 0, last_status_us_ = 0;
   bool booted_ = false;
   bool status_sent_ = false;
+  static constexpr uint32_t kStatusMinTicks = 10;
+  uint32_t ticks_since_status_ = 0;
+  uint32_t rejected_at_status_ = 0;
   FlightMode last_mode_ = FlightMode::Disarmed;
   uint64_t last_nav_stamp_us_ = 0;
 };
