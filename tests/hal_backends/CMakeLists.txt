@@ -1,6 +1,6 @@
 # tests/hal_backends: the host-side HAL backends.
 #  - test_hal_backends (label unit): LoopbackBus, the candump log format and CandumpLogPort,
-#    the POSIX clocks. CandumpKnownBug.* pin defects of hal/candump (they fail until fixed).
+#    the POSIX clocks.
 #  - test_socketcan_port (label socketcan): SocketCanPort on a real kernel's vcan0, run through
 #    tools/vcan-vm.sh (here if this kernel has vcan, else in a throwaway qemu VM), so it is
 #    linked statically: the VM's rootfs is bare busybox.
@@ -15,15 +15,8 @@ add_executable(test_socketcan_port test_socketcan_port.cpp)
 target_link_libraries(test_socketcan_port PRIVATE quv_hal_socketcan GTest::gtest_main)
 target_link_options(test_socketcan_port PRIVATE -static)
 
-# The whole binary in one VM boot (a few seconds warm; a cold cache about 20-30 s). Tests named
-# SocketCanKnownBug.* are DISABLED_ here and run by socketcan.port_known_bugs, which fails
-# until the defects they pin in hal/socketcan are fixed.
+# The whole binary in one VM boot (a few seconds warm; a cold cache about 20-30 s).
 add_test(NAME socketcan.port
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/vcan-vm.sh
                  --copy $<TARGET_FILE:test_socketcan_port> -- $<TARGET_FILE:test_socketcan_port>)
 set_tests_properties(socketcan.port PROPERTIES LABELS socketcan TIMEOUT 660)
-add_test(NAME socketcan.port_known_bugs
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/vcan-vm.sh
-                 --copy $<TARGET_FILE:test_socketcan_port> -- $<TARGET_FILE:test_socketcan_port>
-                 --gtest_also_run_disabled_tests --gtest_filter=*KnownBug*)
-set_tests_properties(socketcan.port_known_bugs PROPERTIES LABELS socketcan TIMEOUT 660)

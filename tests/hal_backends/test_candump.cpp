@@ -1,8 +1,8 @@
 // candump log format: candump_line against hand-written lines, parse_candump_line round trips
 // and rejections, and CandumpLogPort (one line per frame sent and received, the clock's time).
 //
-// Tests named CandumpKnownBug.* pin defects in hal/candump/src/candump_log.cpp; they fail until
-// that file is fixed (see each test's comment). The reference for the format is can-utils'
+// Tests named CandumpStrictParsing.* pinned defects of hal/candump/src/candump_log.cpp, since
+// fixed (each test's comment says what the old code did). The reference for the format is can-utils'
 // lib.c (sprint_canframe / parse_canframe), which candump -l writes and canplayer reads.
 #include <gtest/gtest.h>
 
@@ -146,7 +146,7 @@ TEST(ParseCandump, LowerCaseHexAndWhatCandumpAppends) {
 }
 
 // Random frames of every kind through candump_line and back. Remote frames are generated with
-// len 0 only: see CandumpKnownBug.RemoteFrameLengthIsLost for len > 0.
+// len 0 only: see CandumpStrictParsing.RemoteFrameLengthIsLost for len > 0.
 TEST(ParseCandump, RoundTripOfRandomFrames) {
   std::mt19937 rng(20240611u);
   const char* ifaces[] = {"vcan0", "can1", "slcan0", "c"};
@@ -217,14 +217,14 @@ TEST(ParseCandump, RejectsMalformedLines) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Defects in hal/candump/src/candump_log.cpp, pinned. Each fails until the code is fixed.
+// Strict parsing and writing (these pinned defects of candump_log.cpp, since fixed).
 
 // candump_log.cpp:18-21: for a remote frame the writer puts "R" and then the data bytes
 // (f.len of them), where candump writes "R" and the DLC digit (can-utils lib.c, sprint_canframe:
 // "print a given CAN 2.0B DLC if it's not zero"); the reader (candump_log.cpp:42-44) returns on
 // 'R' with len 0 and ignores whatever follows. So an RTR frame with DLC 3 is written as
 // "123#R000000" and read back with len 0; canplayer would read the first '0' as DLC 0.
-TEST(CandumpKnownBug, RemoteFrameLengthIsLost) {
+TEST(CandumpStrictParsing, RemoteFrameLengthIsLost) {
   CanFrame r = std11(0x123, {0, 0, 0});
   r.rtr = true;
   EXPECT_EQ("(1.000000) vcan0 123#R3", candump_line(r, 1000000, "vcan0"));
@@ -241,7 +241,7 @@ TEST(CandumpKnownBug, RemoteFrameLengthIsLost) {
 
 // candump_log.cpp:37: the ID is converted with strtoul and no end check, so non-hex characters
 // end it early ("12G" -> 0x12), and "0x1" or "-12" pass as IDs.
-TEST(CandumpKnownBug, NonHexIdAccepted) {
+TEST(CandumpStrictParsing, NonHexIdAccepted) {
   for (const char* line : {"(1.000000) vcan0 12G#11", "(1.000000) vcan0 0x1#11", "(1.000000) vcan0 -12#11",
                            "(1.000000) vcan0 1234567G#11", "(1.000000) vcan0 +1234567#11"}) {
     CanFrame f;
@@ -255,7 +255,7 @@ TEST(CandumpKnownBug, NonHexIdAccepted) {
 // candump -l writes error frames with CAN_ERR_FLAG (0x20000000) in the 8 digits (can-utils
 // lib.c: put_eff_id(buf, can_id & (CAN_ERR_MASK|CAN_ERR_FLAG))), so a real log's error frame
 // comes back as an extended *data* frame whose id does not fit 29 bits.
-TEST(CandumpKnownBug, ErrorFrameLineReadAsDataFrame) {
+TEST(CandumpStrictParsing, ErrorFrameLineReadAsDataFrame) {
   CanFrame f;
   uint64_t t = 0;
   std::string iface;
@@ -268,7 +268,7 @@ TEST(CandumpKnownBug, ErrorFrameLineReadAsDataFrame) {
 
 // candump_log.cpp:49-52: each data byte is converted with strtoul, which takes a sign, so
 // "+1" reads as 0x01 and "-1" as 0xFF.
-TEST(CandumpKnownBug, SignedDataBytesAccepted) {
+TEST(CandumpStrictParsing, SignedDataBytesAccepted) {
   for (const char* line : {"(1.000000) vcan0 123#+1", "(1.000000) vcan0 123#-1", "(1.000000) vcan0 123#11-1"}) {
     CanFrame f;
     uint64_t t = 0;
@@ -280,7 +280,7 @@ TEST(CandumpKnownBug, SignedDataBytesAccepted) {
 
 // candump_log.cpp:39-41: after "##" the flags nibble is skipped unchecked: "123##" (no nibble;
 // the pointer steps past the string's terminator) and "123##G11" are accepted.
-TEST(CandumpKnownBug, FdFlagsNibbleNotChecked) {
+TEST(CandumpStrictParsing, FdFlagsNibbleNotChecked) {
   for (const char* line : {"(1.000000) vcan0 123##", "(1.000000) vcan0 123##G11"}) {
     CanFrame f;
     uint64_t t = 0;
@@ -291,7 +291,7 @@ TEST(CandumpKnownBug, FdFlagsNibbleNotChecked) {
 
 // candump_log.cpp:28: "%6llu" takes 1 to 6 digits as microseconds, so "(1.5)" reads as
 // 1.000005 s, not 1.5 s (candump always writes 6 digits; a shorter fraction is not its line).
-TEST(CandumpKnownBug, ShortFractionReadAsMicroseconds) {
+TEST(CandumpStrictParsing, ShortFractionReadAsMicroseconds) {
   CanFrame f;
   uint64_t t = 0;
   std::string iface;
@@ -304,7 +304,7 @@ TEST(CandumpKnownBug, ShortFractionReadAsMicroseconds) {
 // a 64-byte FD frame is cut short (here to 55 bytes: a valid-looking but wrong line). With a
 // name of about 250 characters or more, n passes sizeof buf and `sizeof buf - n` wraps to a
 // huge size_t: snprintf writes past the buffer (not exercised here: undefined behaviour).
-TEST(CandumpKnownBug, LongInterfaceNameTruncatesData) {
+TEST(CandumpStrictParsing, LongInterfaceNameTruncatesData) {
   CanFrame f = ext(0x123, {});
   f.fd = true;
   f.len = 64;

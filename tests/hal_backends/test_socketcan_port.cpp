@@ -8,9 +8,8 @@
 //    freed, so a burst far larger than the socket buffers gives no tx_dropped; a receiver that
 //    does not read keeps about 278 frames (212992-byte SO_RCVBUF) and the kernel drops the rest.
 //
-// SocketCanKnownBug.* pin defects in hal/socketcan/src/socketcan_port.cpp. They are DISABLED_
-// in socketcan.port and run by socketcan.port_known_bugs (--gtest_also_run_disabled_tests
-// --gtest_filter=*KnownBug*), which fails until the defects are fixed.
+// SocketCanCounting.* check what is counted as lost (they pinned two defects, since fixed: every
+// controller error counted as an overrun, and receive-buffer drops not counted at all).
 #include <fcntl.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
@@ -545,14 +544,14 @@ TEST(SocketCanBurst, NoTxDropOnVcanAndTheSilentReceiverLosesFrames) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Defects pinned (DISABLED_ in socketcan.port; socketcan.port_known_bugs runs them).
+// What counts as a lost frame (these pinned defects of socketcan_port.cpp, since fixed).
 
 // socketcan_port.cpp:91: every error frame of class CAN_ERR_CRTL counts as an rx_overrun,
 // whatever data[1] says. Only CAN_ERR_CRTL_RX_OVERFLOW (0x01) means lost frames; a warning
 // level (CAN_ERR_CRTL_TX_WARNING 0x08) or the return to error-active (CAN_ERR_CRTL_ACTIVE 0x40,
 // which most controllers report after each bus-off/passive episode) loses nothing, yet both
 // are counted (CanPortStats::rx_overruns is "frames lost before we read them").
-TEST(SocketCanKnownBug, DISABLED_ControllerWarningIsNotAnOverrun) {
+TEST(SocketCanCounting, ControllerWarningIsNotAnOverrun) {
   RawSocket raw("vcan0");
   ASSERT_TRUE(raw.ok());
   SocketCanPort p("vcan0");
@@ -571,7 +570,7 @@ TEST(SocketCanKnownBug, DISABLED_ControllerWarningIsNotAnOverrun) {
 // (SO_RXQ_OVFL gives the socket's drop count with each frame; shown here by a raw socket that
 // sees the same burst). The doc says rx_overruns counts "frames lost before we read them,
 // where the backend can tell".
-TEST(SocketCanKnownBug, DISABLED_ReceiveBufferOverflowIsNotCounted) {
+TEST(SocketCanCounting, ReceiveBufferOverflowIsNotCounted) {
   SocketCanPort a("vcan0"), b("vcan0");
   REQUIRE_PORT(a);
   REQUIRE_PORT(b);

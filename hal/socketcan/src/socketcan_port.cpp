@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 namespace quv::hal {
@@ -37,10 +38,12 @@ SocketCanPort::SocketCanPort(const std::string& iface, bool enable_fd) {
   const int ifindex = ifr.ifr_ifindex;  // ifr is reused below; its fields share a union
   const can_err_mask_t all_errors = CAN_ERR_MASK;
   setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &all_errors, sizeof all_errors);
+  // The kernel counts frames dropped because our receive buffer was full; ask it to tell us.
+  const int on = 1;
+  setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
   if (enable_fd) {
     // Only where the interface carries FD frames (MTU 72); otherwise stay on classic frames.
     if (ioctl(s, SIOCGIFMTU, &ifr) == 0 && ifr.ifr_mtu == CANFD_MTU) {
-      const int on = 1;
       fd_frames_ = setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) == 0;
     }
   }
@@ -83,12 +86,28 @@ bool SocketCanPort::receive(CanFrame& f) {
   if (fd_ < 0) return false;
   for (;;) {
     canfd_frame in{};
-    const ssize_t n = read(fd_, &in, sizeof in);
+    iovec iov{&in, sizeof in};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(uint32_t))];
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t n = recvmsg(fd_, &msg, 0);
     if (n < 0) return false;  // EAGAIN: nothing pending
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+        uint32_t dropped = 0;  // the kernel's running count for this socket
+        memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+        stats_.rx_overruns += uint32_t(dropped - kernel_drops_);
+        kernel_drops_ = dropped;
+      }
+    }
     if (n != CAN_MTU && n != CANFD_MTU) continue;
     if (in.can_id & CAN_ERR_FLAG) {
       ++stats_.error_frames;
-      if (in.can_id & CAN_ERR_CRTL) ++stats_.rx_overruns;  // controller problems include overflow
+      // Only a controller RX overflow means frames were lost (linux/can/error.h, data[1]).
+      if ((in.can_id & CAN_ERR_CRTL) && (in.data[1] & (CAN_ERR_CRTL_RX_OVERFLOW))) ++stats_.rx_overruns;
       continue;
     }
     f = CanFrame{};

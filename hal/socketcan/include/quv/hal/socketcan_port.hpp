@@ -2,6 +2,7 @@
 // Linux SocketCAN backend: a raw CAN socket bound to one interface, non-blocking. Classic frames
 // always; CAN FD frames when asked for and the interface's MTU allows. Error frames are received
 // (all error classes) and counted, never handed to the app as data.
+#include <cstdint>
 #include <string>
 
 #include "quv/hal/can_port.hpp"
@@ -31,6 +32,7 @@ class SocketCanPort final : public CanPort {
   bool fd_frames_ = false;
   std::string error_;
   CanPortStats stats_{};
+  uint32_t kernel_drops_ = 0;  // last SO_RXQ_OVFL count seen
 };
 
 }  // namespace quv::hal
