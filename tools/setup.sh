@@ -8,6 +8,9 @@ packages=(
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy
+  # SocketCAN tests where the kernel has no CAN: tools/vcan-vm.sh boots a VM (it also fetches the
+  # kernel package itself on first use)
+  qemu-system-x86 busybox-static
 )
 
 missing=()
