@@ -14,3 +14,12 @@ set_tests_properties(hil.helix_lockstep PROPERTIES LABELS hil TIMEOUT 1300)
 # The same app and plant node over the in-process loopback bus (no kernel CAN needed).
 quv_test(test_bus_in_the_loop closed-loop test_bus_in_the_loop.cpp)
 target_link_libraries(test_bus_in_the_loop PRIVATE quv_fw_app quv_sim_node quv_hal_loopback)
+
+# Real time: setpoints streamed from a CSV, then the setpoint-hold and navigation failsafes.
+add_test(NAME hil.realtime_setpoints_and_failsafes
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/vcan-vm.sh --timeout 300
+                 --copy ${CMAKE_BINARY_DIR}/bin/quv-plant --copy ${CMAKE_BINARY_DIR}/bin/quv-fc
+                 --copy ${CMAKE_BINARY_DIR}/bin/quv-cmd --copy ${CMAKE_CURRENT_SOURCE_DIR}
+                 -- sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_realtime.sh ${CMAKE_BINARY_DIR}/bin
+                    ${CMAKE_CURRENT_SOURCE_DIR}/setpoints_ascent.csv)
+set_tests_properties(hil.realtime_setpoints_and_failsafes PROPERTIES LABELS hil TIMEOUT 360)
