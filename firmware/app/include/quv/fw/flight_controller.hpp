@@ -85,7 +85,7 @@ class FlightController {
   FlightMode mode() const { return mode_; }
   bool nav_fresh(uint64_t now_us) const;
   bool setpoint_fresh(uint64_t now_us) const;
-  bool holding_last_setpoint() const { return holding_setpoint_; }
+  bool holding_last_setpoint() const { return mode_ == FlightMode::TrackSetpoint && holding_setpoint_; }
   const FcCounters& counters() const { return counters_; }
   const FcConfig& config() const { return cfg_; }
 
