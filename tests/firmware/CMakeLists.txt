@@ -1,0 +1,6 @@
+# tests/firmware: the flight-controller app's reaction to bad input, on its own
+# (FlightController) and through FcNode on the in-process loopback bus with hand-made frames.
+quv_test(test_flight_controller unit test_flight_controller.cpp)
+target_link_libraries(test_flight_controller PRIVATE quv_fw_app quv_hal_loopback)
+quv_test(test_fc_node unit test_fc_node.cpp)
+target_link_libraries(test_fc_node PRIVATE quv_fw_app quv_hal_loopback)
