@@ -623,7 +623,7 @@ struct Model {
   uint32_t rejected[fw::kRejectionCount] = {};
   uint32_t nav_ok = 0, sp_ok = 0, cmd_ok = 0, esc_ok = 0, esc_rej = 0, peer_status = 0, undecodable = 0, failsafes = 0;
   uint32_t nav_rx_n = 0, sp_rx_n = 0, cmd_rx_n = 0;
-  uint32_t huge_nav_taken = 0, huge_scale_taken = 0;  // coverage: finite but absurd inputs that pass
+  uint32_t huge_nav_taken = 0, huge_scale_taken = 0;  // finite but absurd inputs that passed (must stay 0)
 
   bool fresh(uint64_t t) const { return have_nav && t >= nav_rx && t - nav_rx <= kNavTimeoutUs; }
   uint32_t total_rejected() const {
@@ -647,10 +647,17 @@ struct Model {
         ++nav_rx_n;
         bool finite = true;
         for (int i = 0; i < 10; ++i) finite &= std::isfinite(*nav_field(m, i));
+        // Plausible: |position| <= 1e5 m, |velocities and rates| <= 100 (fields 0-2, 5-9).
+        bool plausible = true;
+        for (int i = 0; i < 10; ++i)
+          if (i < 3 || i >= 5) plausible &= std::fabs(*nav_field(m, i)) <= (i < 3 ? 1.0e5f : 100.0f);
         if (src != kNavNode) rej(Rejection::kNavFromUnknownNode);
         else if (!finite) rej(Rejection::kNavNonFinite);
         else if (!(std::fabs(m.phi) < 1.5f && std::fabs(m.theta) < 1.5f)) rej(Rejection::kNavAttitude);
-        else if (have_nav && m.timestamp_usec < nav_stamp) rej(Rejection::kNavOutOfOrder);
+        else if (!plausible) rej(Rejection::kNavImplausible);
+        // Up to 1 s older: reordered, rejected; more: the source restarted its clock, taken.
+        else if (have_nav && m.timestamp_usec < nav_stamp && nav_stamp - m.timestamp_usec <= 1000000)
+          rej(Rejection::kNavOutOfOrder);
         else {
           have_nav = true, nav_stamp = m.timestamp_usec, nav_rx = t;
           ++nav_ok;
@@ -677,7 +684,8 @@ struct Model {
         if (!dronecan::decode_transfer(x, m)) return void(++undecodable);
         ++cmd_rx_n;
         const bool ok = m.kind <= 2 && std::isfinite(m.amplitude_scale) && m.amplitude_scale > 0 &&
-                        std::isfinite(m.frequency_scale) && m.frequency_scale > 0 && std::isfinite(m.start_offset_s) &&
+                        m.amplitude_scale <= 100.0f && std::isfinite(m.frequency_scale) && m.frequency_scale > 0 &&
+                        m.frequency_scale <= 100.0f && std::isfinite(m.start_offset_s) &&
                         std::fabs(m.start_offset_s) <= 86400.0f;
         if (!commander(src)) rej(Rejection::kCommandFromUnknownNode);
         else if (!ok) rej(Rejection::kCommandInvalid);
@@ -696,6 +704,7 @@ struct Model {
         else if (m.target_node_id != kFcNode) rej(Rejection::kCommandNotForUs);
         else if (m.mode > 3) rej(Rejection::kCommandInvalid);
         else if (m.mode == 0) {
+          if (mode != FlightMode::Disarmed) have_builtin = false;  // a disarm forgets the plan
           mode = FlightMode::Disarmed;
           ++cmd_ok;
         } else if (!fresh(t)) rej(Rejection::kArmWithoutFreshNav);
@@ -726,6 +735,7 @@ struct Model {
     if (is_armed_mode(mode) && !fresh(t)) {
       mode = FlightMode::FailsafeNav;
       ++failsafes;
+      have_builtin = false;  // so does a failsafe
     }
   }
 };
@@ -938,7 +948,8 @@ FuzzStats run_fuzz(uint32_t seed, int ticks) {
                                               n.esc_status_received + n.esc_status_rejected +
                                               n.peer_status_received + n.undecodable + n.unexpected_type);
   const uint32_t nav_rej = c.count(Rejection::kNavFromUnknownNode) + c.count(Rejection::kNavNonFinite) +
-                           c.count(Rejection::kNavAttitude) + c.count(Rejection::kNavOutOfOrder);
+                           c.count(Rejection::kNavAttitude) + c.count(Rejection::kNavOutOfOrder) +
+                           c.count(Rejection::kNavImplausible);
   const uint32_t sp_rej = c.count(Rejection::kSetpointFromUnknownNode) + c.count(Rejection::kSetpointNonFinite) +
                           c.count(Rejection::kSetpointOutsideEnvelope);
   const uint32_t cmd_rej = c.count(Rejection::kCommandFromUnknownNode) + c.count(Rejection::kCommandNotForUs) +
@@ -959,6 +970,7 @@ FuzzStats run_fuzz(uint32_t seed, int ticks) {
   EXPECT_GT(c.count(Rejection::kNavNonFinite), 10u);
   EXPECT_GT(c.count(Rejection::kSetpointNonFinite), 10u);
   EXPECT_GT(c.count(Rejection::kCommandInvalid), 10u);
+  EXPECT_GT(c.count(Rejection::kNavImplausible), 10u);
   EXPECT_GT(c.failsafe_entries, 2u);
   EXPECT_GT(rig.rx().total_rejected(), uint32_t(ticks) / 2);
   st.huge_nav_taken = model.huge_nav_taken;
@@ -974,8 +986,8 @@ TEST(FcNodeProperty, RandomFramesAndMessagesNeverGiveABadCommandAndAllCountersAd
                 "%u NodeStatus; taken: %u huge nav fields, %u huge trajectory scales\n",
                 seed, st.ticks, st.armed_ticks, st.live_ticks, st.messages, st.random_frames, st.statuses,
                 st.huge_nav_taken, st.huge_scale_taken);
-    EXPECT_GT(st.huge_nav_taken, 0u);
-    EXPECT_GT(st.huge_scale_taken, 0u);
+    EXPECT_EQ(st.huge_nav_taken, 0u) << "an absurd navigation value was taken";
+    EXPECT_EQ(st.huge_scale_taken, 0u) << "an absurd trajectory scale was taken";
     EXPECT_GT(st.armed_ticks, st.ticks / 10) << "too little time armed to say anything";
     EXPECT_GT(st.live_ticks, st.ticks / 20);
     if (::testing::Test::HasFailure()) break;  // one seed's failures are enough to read

@@ -596,3 +596,63 @@ TEST(FlightControllerTrajectory, AnInvalidCommandDoesNotChangeTheRunningTrajecto
 
 }  // namespace
 }  // namespace quv::fwtest
+
+namespace quv::fwtest {
+namespace {
+
+// Finite but absurd navigation values are a sensor fault: |position| > 1e5 m, or a velocity or
+// rate beyond 100, is rejected; the limits themselves are taken.
+TEST(FlightControllerNav, ImplausibleMagnitudesRejected) {
+  FlightController fc(cfg());
+  NavigationState far = nav_msg(0);
+  far.eta = 1.0e5f * 1.001f;
+  EXPECT_EQ(fc.on_nav(kNavNode, far, 0), Rejection::kNavImplausible);
+  NavigationState fast = nav_msg(0);
+  fast.q = -101.0f;
+  EXPECT_EQ(fc.on_nav(kNavNode, fast, 0), Rejection::kNavImplausible);
+  EXPECT_EQ(fc.counters().count(Rejection::kNavImplausible), 2u);
+  EXPECT_FALSE(fc.nav_fresh(0));
+  NavigationState edge = nav_msg(0);
+  edge.xi = 1.0e5f;
+  edge.w = 100.0f;
+  EXPECT_EQ(fc.on_nav(kNavNode, edge, 0), Rejection::kNone);
+}
+
+// A timestamp up to 1 s older than the last is a reordered sample (rejected); one more than 1 s
+// older is the navigation source restarting its clock, or recovering from a sample stamped far
+// ahead: it is taken and counted, so navigation is not locked out for good.
+TEST(FlightControllerNav, ClockRestartOfTheSourceIsTakenNotLockedOut) {
+  FlightController fc(cfg());
+  good_nav(fc, nav_msg(5'000'000), 0);
+  EXPECT_EQ(fc.on_nav(kNavNode, nav_msg(4'000'000), 10), Rejection::kNavOutOfOrder);  // 1 s back: reordered
+  EXPECT_EQ(fc.on_nav(kNavNode, nav_msg(3'999'999), 20), Rejection::kNone);           // more: a restart
+  EXPECT_EQ(fc.counters().nav_time_resets, 1u);
+  good_nav(fc, nav_msg(4'000'000), 30);  // and on from there
+}
+
+// After a disarm (or a failsafe) the old plan is gone: track-builtin needs a new trajectory
+// command, and track-setpoint holds the position at arming, not a setpoint from before.
+TEST(FlightControllerArming, ADisarmForgetsTheOldPlan) {
+  FlightController fc(cfg());
+  good_nav(fc, nav_msg(0), 0);
+  ASSERT_EQ(fc.on_trajectory_command(kCommander, traj_msg(), 0), Rejection::kNone);
+  ASSERT_EQ(fc.on_setpoint(kCommander, setpoint_msg(3, 3, 3), 0), Rejection::kNone);
+  arm_at(fc, ArmCommand::kModeTrackBuiltin, 0);
+  ASSERT_EQ(fc.on_arm_command(kCommander, arm_msg(ArmCommand::kModeDisarmed), 10), Rejection::kNone);
+  good_nav(fc, nav_msg(20), 20);
+  EXPECT_EQ(fc.on_arm_command(kCommander, arm_msg(ArmCommand::kModeTrackBuiltin), 20), Rejection::kArmWithoutTrajectory);
+  EXPECT_FALSE(fc.setpoint_fresh(20));
+  ASSERT_EQ(fc.on_trajectory_command(kCommander, traj_msg(), 20), Rejection::kNone);
+  EXPECT_EQ(fc.on_arm_command(kCommander, arm_msg(ArmCommand::kModeTrackBuiltin), 20), Rejection::kNone);
+}
+
+// Trajectory scales beyond 100 are refused (a 1e6-fold helix is a unit mistake, not a plan).
+TEST(FlightControllerTrajectory, ScalesBeyondAHundredRejected) {
+  FlightController fc(cfg());
+  EXPECT_EQ(fc.on_trajectory_command(kCommander, traj_msg(0, 0, 100.5f), 0), Rejection::kCommandInvalid);
+  EXPECT_EQ(fc.on_trajectory_command(kCommander, traj_msg(0, 0, 1, 101.0f), 0), Rejection::kCommandInvalid);
+  EXPECT_EQ(fc.on_trajectory_command(kCommander, traj_msg(0, 0, 100.0f, 100.0f), 0), Rejection::kNone);
+}
+
+}  // namespace
+}  // namespace quv::fwtest

@@ -22,6 +22,7 @@ const char* rejection_name(Rejection r) {
     case Rejection::kNavNonFinite: return "nav_non_finite";
     case Rejection::kNavAttitude: return "nav_attitude";
     case Rejection::kNavOutOfOrder: return "nav_out_of_order";
+    case Rejection::kNavImplausible: return "nav_implausible";
     case Rejection::kSetpointFromUnknownNode: return "setpoint_from_unknown_node";
     case Rejection::kSetpointNonFinite: return "setpoint_non_finite";
     case Rejection::kSetpointOutsideEnvelope: return "setpoint_outside_envelope";
@@ -74,7 +75,18 @@ Rejection FlightController::on_nav(uint8_t source, const dronecan::NavigationSta
   if (!nav_state_valid(NavState<Scalar>{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]},
                        cfg_.controller.max_attitude))
     return reject(Rejection::kNavAttitude);
-  if (have_nav_ && m.timestamp_usec < nav_stamp_us_) return reject(Rejection::kNavOutOfOrder);
+  // Plausible magnitudes: a state beyond these is a sensor fault, not a vehicle.
+  for (int i = 0; i < 3; ++i)
+    if (std::fabs(v[i]) > kMaxNavPosition_m) return reject(Rejection::kNavImplausible);
+  for (int i = 5; i < 10; ++i)
+    if (std::fabs(v[i]) > kMaxNavRate) return reject(Rejection::kNavImplausible);
+  // A timestamp a little older than the last is a reordered sample; one far older means the
+  // navigation source restarted its clock (or the last one was stamped wrongly far ahead):
+  // start again from it rather than refuse every later sample.
+  if (have_nav_ && m.timestamp_usec < nav_stamp_us_) {
+    if (nav_stamp_us_ - m.timestamp_usec <= kNavReorderWindow_us) return reject(Rejection::kNavOutOfOrder);
+    ++counters_.nav_time_resets;
+  }
   nav_ = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]};
   nav_stamp_us_ = m.timestamp_usec;
   nav_rx_us_ = now_us;
@@ -111,7 +123,8 @@ Rejection FlightController::on_trajectory_command(uint8_t source, const dronecan
   if (!cfg_.nodes.is_commander(source)) return reject(Rejection::kCommandFromUnknownNode);
   const bool kind_ok = m.kind <= dronecan::TrajectoryCommand::kKindDepth;
   const bool scales_ok = std::isfinite(m.amplitude_scale) && m.amplitude_scale > 0 &&
-                         std::isfinite(m.frequency_scale) && m.frequency_scale > 0;
+                         m.amplitude_scale <= kMaxTrajectoryScale && std::isfinite(m.frequency_scale) &&
+                         m.frequency_scale > 0 && m.frequency_scale <= kMaxTrajectoryScale;
   // An offset beyond a day is a unit mistake, not a plan.
   const bool offset_ok = std::isfinite(m.start_offset_s) && std::fabs(m.start_offset_s) <= 86400.0f;
   if (!kind_ok || !scales_ok || !offset_ok) return reject(Rejection::kCommandInvalid);
@@ -129,6 +142,7 @@ Rejection FlightController::on_arm_command(uint8_t source, const dronecan::ArmCo
   if (m.target_node_id != cfg_.nodes.flight_controller) return reject(Rejection::kCommandNotForUs);
   if (m.mode > dronecan::ArmCommand::kModeTrackBuiltin) return reject(Rejection::kCommandInvalid);
   if (m.mode == dronecan::ArmCommand::kModeDisarmed) {
+    if (mode_ != FlightMode::Disarmed) forget_plan();
     mode_ = FlightMode::Disarmed;
     ++counters_.commands_accepted;
     return Rejection::kNone;
@@ -152,6 +166,15 @@ void FlightController::arm(FlightMode mode, uint64_t) {
   mode_ = mode;
 }
 
+// After a disarm or a failsafe, a new arming must not fly an old plan: setpoints and a started
+// trajectory from before are dropped (arming into track-setpoint then holds position until new
+// setpoints come; track-builtin needs a new trajectory command).
+void FlightController::forget_plan() {
+  have_setpoint_ = false;
+  holding_setpoint_ = false;
+  have_builtin_ = false;
+}
+
 TrajectoryPoint<Scalar> FlightController::reference(uint64_t now_us) {
   switch (mode_) {
     case FlightMode::TrackBuiltin: return builtin_point(builtin_, now_us);
@@ -170,6 +193,7 @@ StepOutput FlightController::step(uint64_t now_us) {
   if (is_armed(mode_) && !nav_fresh(now_us)) {
     mode_ = FlightMode::FailsafeNav;
     ++counters_.failsafe_entries;
+    forget_plan();
   }
   if (!is_armed(mode_)) {
     stepped_ = false;

@@ -32,7 +32,8 @@ enum class Rejection : uint8_t {
   kNavFromUnknownNode,
   kNavNonFinite,
   kNavAttitude,            // |φ| or |θ| beyond the controller's limit
-  kNavOutOfOrder,          // timestamp older than the last accepted one
+  kNavOutOfOrder,          // timestamp up to 1 s older than the last accepted one
+  kNavImplausible,         // |position| > 100 km or a velocity/rate beyond 100 (m/s, rad/s)
   kSetpointFromUnknownNode,
   kSetpointNonFinite,
   kSetpointOutsideEnvelope,
@@ -55,6 +56,7 @@ struct FcCounters {
   uint32_t controller_rejected_steps = 0;  // the law refused a step (flagged): zero output
   uint32_t allocation_saturated_steps = 0;
   uint32_t failsafe_entries = 0;
+  uint32_t nav_time_resets = 0;  // the navigation clock went back by more than 1 s: taken as a restart
   uint32_t setpoint_hold_entries = 0;
   uint32_t count(Rejection r) const { return rejected[static_cast<int>(r)]; }
   uint32_t total_rejected() const;
@@ -91,6 +93,11 @@ class FlightController {
 
  private:
   using Law = TrackingController<Scalar, NitsmcInnerLoop<Scalar>>;
+  static constexpr Scalar kMaxNavPosition_m = 1.0e5f;
+  static constexpr Scalar kMaxNavRate = 100.0f;
+  static constexpr uint64_t kNavReorderWindow_us = 1000000;
+  static constexpr Scalar kMaxTrajectoryScale = 100.0f;
+  void forget_plan();
   Rejection reject(Rejection r);
   bool setpoint_in_envelope(const dronecan::TrajectorySetpoint& msg) const;
   void arm(FlightMode mode, uint64_t now_us);
