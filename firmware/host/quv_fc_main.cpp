@@ -70,14 +70,10 @@ int main(int argc, char** argv) {
   hal::SimulatedClock sim;
   const hal::Clock& clock = lockstep ? static_cast<const hal::Clock&>(sim) : wall;
   std::unique_ptr<hal::CandumpLogPort> logged;
-  hal::CanPort* port = &can;
-  if (!log_path.empty()) {
-    logged = std::make_unique<hal::CandumpLogPort>(can, clock, log_path, iface);
-    if (!logged->ok()) {
-      std::fprintf(stderr, "quv-fc: error: cannot write log %s\n", log_path.c_str());
-      return 1;
-    }
-    port = logged.get();
+  hal::CanPort* port = hal::with_optional_log(can, clock, log_path, iface, logged);
+  if (!port) {
+    std::fprintf(stderr, "quv-fc: error: cannot write log %s\n", log_path.c_str());
+    return 1;
   }
 
   fw::FcConfig cfg = fw::default_fc_config();

@@ -86,12 +86,8 @@ int main(int argc, char** argv) {
   hal::SimulatedClock sim;
   const hal::Clock& clock = lockstep ? static_cast<const hal::Clock&>(sim) : wall;
   std::unique_ptr<hal::CandumpLogPort> logged;
-  hal::CanPort* port = &can;
-  if (!log_path.empty()) {
-    logged = std::make_unique<hal::CandumpLogPort>(can, clock, log_path, iface);
-    if (!logged->ok()) return fail(1, "cannot write log " + log_path);
-    port = logged.get();
-  }
+  hal::CanPort* port = hal::with_optional_log(can, clock, log_path, iface, logged);
+  if (!port) return fail(1, "cannot write log " + log_path);
 
   const Plant plant(params.plant, /*hold_yaw=*/true);
   ActuatedPlant vehicle(plant, ActuatorKind::Thrusters, params.actuator_limit, params.thrusters, initial_state(*scenario));

@@ -473,5 +473,35 @@ TEST(CandumpLogPort, UnopenableFileStillPassesFramesThrough) {
   EXPECT_EQ(0, clock.reads);
 }
 
+// with_optional_log: no path, the port itself; a path, a logging port; a path that cannot be
+// written, nullptr (the programs turn that into an error, not a silent run without a log).
+TEST(CandumpLogPort, WithOptionalLogPicksThePortOrFails) {
+  LoopbackBus bus;
+  LoopbackPort& inner = bus.attach();
+  LoopbackPort& peer = bus.attach();
+  FakeClock clock;
+  std::unique_ptr<CandumpLogPort> holder;
+  EXPECT_EQ(with_optional_log(inner, clock, "", "vcan0", holder), &inner);
+  EXPECT_EQ(holder, nullptr);
+  EXPECT_EQ(with_optional_log(inner, clock, "/nonexistent-dir/x.log", "vcan0", holder), nullptr);
+  const std::string path = temp_path("optional");
+  CanPort* logged = with_optional_log(inner, clock, path, "vcan0", holder);
+  ASSERT_NE(logged, nullptr);
+  EXPECT_NE(logged, &inner);
+  CanFrame f;
+  f.id = 0x123;
+  f.len = 1;
+  f.data[0] = 0xAB;
+  clock.t = 2000001;
+  ASSERT_TRUE(logged->send(f));
+  CanFrame got;
+  EXPECT_TRUE(peer.receive(got));
+  holder.reset();  // closes the file
+  const std::vector<std::string> lines = read_lines(path);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0], "(2.000001) vcan0 00000123#AB");
+  std::remove(path.c_str());
+}
+
 }  // namespace
 }  // namespace quv::hal

@@ -5,13 +5,8 @@
 
 #include <cmath>
 
-#include "quv/dronecan/messages/quv_arm_command.hpp"
-#include "quv/dronecan/messages/quv_trajectory_command.hpp"
-#include "quv/fw/fc_node.hpp"
-#include "quv/hal/dronecan_node.hpp"
-#include "quv/hal/loopback_bus.hpp"
+#include "loopback_rig.hpp"
 #include "quv/sim/metrics.hpp"
-#include "quv/sim/plant_node.hpp"
 #include "quv/sim/simulation.hpp"
 
 namespace quv {
@@ -26,40 +21,16 @@ struct BusRun {
 
 // Flies `kind` for duration_s over the loopback bus with a 100 Hz navigation state and 1 ms plant steps.
 BusRun fly_over_bus(ScenarioKind kind, double duration_s) {
-  hal::LoopbackBus bus;
-  hal::LoopbackPort &fc_port = bus.attach(), &plant_port = bus.attach(), &cmd_port = bus.attach();
-  fw::FcNode fc(fc_port, fw::default_fc_config());
-  const sim::SimParams params;
-  const sim::Plant plant(params.plant, true);
-  sim::ActuatedPlant vehicle(plant, sim::ActuatorKind::Thrusters, params.actuator_limit, params.thrusters,
-                             sim::initial_state(kind));
-  sim::PlantNode plant_node(plant_port, {20, 10}, vehicle);
-  hal::DronecanNode cmd(cmd_port, 100);
-
-  // At t = 0: a navigation state, the trajectory, the arm command.
-  plant_node.publish_nav(0);
-  dronecan::TrajectoryCommand start;
-  start.kind = static_cast<uint8_t>(kind);
-  cmd.publish(start, 6);
-  dronecan::ArmCommand arm;
-  arm.target_node_id = 10;
-  arm.mode = dronecan::ArmCommand::kModeTrackBuiltin;
-  cmd.publish(arm, 6);
-  fc.poll(0);
-  EXPECT_EQ(fc.controller().mode(), fw::FlightMode::TrackBuiltin);
-
+  testing::LoopbackRig rig(kind);
+  EXPECT_EQ(rig.fc().controller().mode(), fw::FlightMode::TrackBuiltin);
   BusRun out;
-  const uint64_t period_us = 10000;
-  for (uint64_t t_us = 0; t_us <= uint64_t(duration_s * 1e6); t_us += period_us) {
-    if (t_us > 0) plant_node.publish_nav(t_us);
-    fc.poll(t_us);
-    fc.tick(t_us);
-    EXPECT_EQ(plant_node.poll(t_us), 1) << "one ESC command per navigation state at t = " << t_us;
+  for (uint64_t t_us = 0; t_us <= uint64_t(duration_s * 1e6); t_us += testing::LoopbackRig::kNavPeriodUs) {
+    EXPECT_EQ(rig.exchange(t_us), 1) << "one ESC command per navigation state at t = " << t_us;
     const TrajectoryPoint<double> ref = sim::desired_trajectory(kind, t_us * 1e-6);
-    out.run.samples.push_back({t_us * 1e-6, vehicle.nav(), ref, 0, 0, 0, vehicle.wrench(), 0});
-    for (int i = 0; i < 10; ++i) vehicle.step(0.001);
+    out.run.samples.push_back({t_us * 1e-6, rig.vehicle().nav(), ref, 0, 0, 0, rig.vehicle().wrench(), 0});
+    rig.advance();
   }
-  out.fc = fc.controller().counters();
+  out.fc = rig.fc().controller().counters();
   return out;
 }
 

@@ -5,14 +5,7 @@
 
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/message_helpers.hpp"
-#include "quv/dronecan/messages/quv_arm_command.hpp"
-#include "quv/dronecan/messages/quv_trajectory_command.hpp"
-#include "quv/fw/fc_node.hpp"
-#include "quv/hal/dronecan_node.hpp"
-#include "quv/hal/loopback_bus.hpp"
-#include "quv/sim/plant_node.hpp"
-#include "quv/sim/scenario.hpp"
-#include "quv/sim/sim_params.hpp"
+#include "loopback_rig.hpp"
 
 namespace {
 
@@ -64,33 +57,15 @@ BENCHMARK(BM_DecodeEscRawCommand);
 // takes it, runs the law and the allocation and answers, the plant applies the answer and
 // integrates ten 1 ms steps. Items are lockstep steps.
 void BM_LoopbackLockstepStep(benchmark::State& state) {
-  hal::LoopbackBus bus;
-  hal::LoopbackPort &fc_port = bus.attach(), &plant_port = bus.attach(), &cmd_port = bus.attach();
-  fw::FcNode fc(fc_port, fw::default_fc_config());
-  const sim::SimParams params;
-  const sim::Plant plant(params.plant, true);
-  sim::ActuatedPlant vehicle(plant, sim::ActuatorKind::Thrusters, params.actuator_limit, params.thrusters,
-                             sim::initial_state(sim::ScenarioKind::Helix));
-  sim::PlantNode plant_node(plant_port, {20, 10}, vehicle);
-  hal::DronecanNode cmd(cmd_port, 100);
-  plant_node.publish_nav(0);
-  cmd.publish(TrajectoryCommand{}, 6);
-  ArmCommand arm;
-  arm.target_node_id = 10;
-  arm.mode = ArmCommand::kModeTrackBuiltin;
-  cmd.publish(arm, 6);
-  fc.poll(0);
+  quv::testing::LoopbackRig rig(sim::ScenarioKind::Helix);
   uint64_t t_us = 0;
   for (auto _ : state) {
-    plant_node.publish_nav(t_us);
-    fc.poll(t_us);
-    fc.tick(t_us);
-    plant_node.poll(t_us);
-    for (int i = 0; i < 10; ++i) vehicle.step(0.001);
-    t_us += 10000;
+    rig.exchange(t_us);
+    rig.advance();
+    t_us += quv::testing::LoopbackRig::kNavPeriodUs;
   }
   state.SetItemsProcessed(state.iterations());
-  if (fc.controller().mode() != fw::FlightMode::TrackBuiltin) state.SkipWithError("the flight controller left its mode");
+  if (rig.fc().controller().mode() != fw::FlightMode::TrackBuiltin) state.SkipWithError("the flight controller left its mode");
 }
 BENCHMARK(BM_LoopbackLockstepStep)->Iterations(20000);
 

@@ -157,4 +157,11 @@ bool CandumpLogPort::receive(CanFrame& frame) {
   return true;
 }
 
+CanPort* with_optional_log(CanPort& port, const Clock& clock, const std::string& path, const std::string& iface,
+                           std::unique_ptr<CandumpLogPort>& holder) {
+  if (path.empty()) return &port;
+  holder = std::make_unique<CandumpLogPort>(port, clock, path, iface);
+  return holder->ok() ? holder.get() : nullptr;
+}
+
 }  // namespace quv::hal

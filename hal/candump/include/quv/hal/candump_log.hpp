@@ -2,6 +2,7 @@
 // A CanPort decorator that writes every frame sent and received to a file in candump's log
 // format, "(seconds.micros) iface id#data", which can-utils' canplayer and python-can read.
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "quv/hal/can_port.hpp"
@@ -35,5 +36,10 @@ class CandumpLogPort final : public CanPort {
   std::string iface_;
   FILE* file_;
 };
+
+/// The port a program should use: `port` itself when `path` is empty, else a CandumpLogPort
+/// around it, kept alive by `holder`. nullptr if the log file cannot be opened.
+CanPort* with_optional_log(CanPort& port, const Clock& clock, const std::string& path, const std::string& iface,
+                           std::unique_ptr<CandumpLogPort>& holder);
 
 }  // namespace quv::hal

@@ -1,0 +1,72 @@
+#pragma once
+// The flight controller, the plant node and a commander on one in-process loopback bus, started
+// into a built-in trajectory at t = 0, and stepped in lockstep by hand: what host-in-the-loop does
+// over SocketCAN, without processes or a kernel. Shared by test_bus_in_the_loop and quv-bench.
+#include <cstdint>
+
+#include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_trajectory_command.hpp"
+#include "quv/fw/fc_node.hpp"
+#include "quv/hal/dronecan_node.hpp"
+#include "quv/hal/loopback_bus.hpp"
+#include "quv/sim/plant_node.hpp"
+#include "quv/sim/scenario.hpp"
+#include "quv/sim/sim_params.hpp"
+
+namespace quv::testing {
+
+class LoopbackRig {
+ public:
+  static constexpr uint64_t kNavPeriodUs = 10000;  // 100 Hz
+  static constexpr int kPlantStepsPerNav = 10;    // 1 ms plant steps
+
+  explicit LoopbackRig(sim::ScenarioKind kind)
+      : fc_port_(bus_.attach()),
+        plant_port_(bus_.attach()),
+        cmd_port_(bus_.attach()),
+        fc_(fc_port_, fw::default_fc_config()),
+        plant_(params_.plant, true),
+        vehicle_(plant_, sim::ActuatorKind::Thrusters, params_.actuator_limit, params_.thrusters,
+                 sim::initial_state(kind)),
+        plant_node_(plant_port_, {20, 10}, vehicle_),
+        cmd_(cmd_port_, 100) {
+    // At t = 0: a navigation state, the trajectory, the arm command.
+    plant_node_.publish_nav(0);
+    dronecan::TrajectoryCommand start;
+    start.kind = static_cast<uint8_t>(kind);
+    cmd_.publish(start, 6);
+    dronecan::ArmCommand arm;
+    arm.target_node_id = 10;
+    arm.mode = dronecan::ArmCommand::kModeTrackBuiltin;
+    cmd_.publish(arm, 6);
+    fc_.poll(0);
+  }
+
+  /// One navigation period at t_us: the state goes out (at t = 0 it already has), the FC answers,
+  /// the plant applies the answer. Returns the ESC commands the plant applied (1 when all is well).
+  /// Call advance() after it to integrate the period.
+  int exchange(uint64_t t_us) {
+    if (t_us > 0) plant_node_.publish_nav(t_us);
+    fc_.poll(t_us);
+    fc_.tick(t_us);
+    return plant_node_.poll(t_us);
+  }
+  void advance() {
+    for (int i = 0; i < kPlantStepsPerNav; ++i) vehicle_.step(0.001);
+  }
+
+  const fw::FcNode& fc() const { return fc_; }
+  const sim::ActuatedPlant& vehicle() const { return vehicle_; }
+
+ private:
+  hal::LoopbackBus bus_;
+  hal::LoopbackPort &fc_port_, &plant_port_, &cmd_port_;
+  fw::FcNode fc_;
+  const sim::SimParams params_;
+  const sim::Plant plant_;
+  sim::ActuatedPlant vehicle_;
+  sim::PlantNode plant_node_;
+  hal::DronecanNode cmd_;
+};
+
+}  // namespace quv::testing
