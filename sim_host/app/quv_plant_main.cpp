@@ -157,7 +157,11 @@ int main(int argc, char** argv) {
     run.samples.push_back(sample_now(t_us * 1e-6, *scenario, vehicle));
     if (t_us + nav_period_us > end_us) break;
     for (long i = 0; i < steps_per_nav; ++i) {
-      if (!lockstep && i > 0) node.poll(wall.now_us());  // real time: commands arrive mid-period
+      if (!lockstep && i > 0) {
+        // Real time: each plant step at its own wall time, taking the commands that came meanwhile.
+        hal::sleep_until_us(wall_start + t_us + uint64_t(std::llround(i * dt_s * 1e6)));
+        node.poll(wall.now_us());
+      }
       vehicle.step(dt_s);
     }
     t_us += nav_period_us;
