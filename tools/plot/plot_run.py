@@ -37,52 +37,45 @@ def plot_3d(c, title, folder):
     save(fig, folder, "trajectory_3d.png")
 
 
-def plot_positions(c, title, folder):
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
-    for ax, axis, sym in zip(axes, ["xi", "eta", "zeta"], ["ξ", "η", "ζ"]):
-        ax.plot(c["t"], c[axis + "_d"], label=sym + "_d", **DESIRED)
-        ax.plot(c["t"], c[axis], label=sym, color="tab:blue")
-        ax.set_ylabel(sym + " [m]")
-        ax.legend(loc="upper right")
+def stacked(c, title, folder, name, subtitle, panels, height=7.0):
+    """One figure of panels over a shared time axis; each panel is (ylabel, [(series, kind)])
+    with kind "desired", "actual" or "input"."""
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, height), sharex=True)
+    styles = {"desired": DESIRED, "actual": dict(color="tab:blue"), "input": dict(color="tab:green", linewidth=0.8)}
+    for ax, (ylabel, lines) in zip(axes, panels):
+        for label, values, kind in lines:
+            ax.plot(c["t"], values, label=label, **styles[kind])
+        if len(lines) > 1:
+            ax.legend(loc="upper right")
+        ax.set_ylabel(ylabel)
         ax.grid(True)
-    axes[0].set_title(title + ": position against desired")
+    axes[0].set_title(f"{title}: {subtitle}")
     axes[-1].set_xlabel("t [s]")
-    save(fig, folder, "position.png")
+    save(fig, folder, name)
+
+
+AXES = [("xi", "ξ"), ("eta", "η"), ("zeta", "ζ")]
+ANGLES = [("phi", "φ"), ("theta", "θ")]
+
+
+def plot_positions(c, title, folder):
+    panels = [(sym + " [m]", [(sym + "_d", c[k + "_d"], "desired"), (sym, c[k], "actual")]) for k, sym in AXES]
+    stacked(c, title, folder, "position.png", "position against desired", panels)
 
 
 def plot_errors(c, title, folder):
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
-    for ax, axis, sym in zip(axes, ["xi", "eta", "zeta"], ["ξ", "η", "ζ"]):
-        ax.plot(c["t"], error(c, axis), color="tab:blue")
-        ax.set_ylabel(sym + "_e [m]")
-        ax.grid(True)
-    axes[0].set_title(title + ": tracking error (actual - desired)")
-    axes[-1].set_xlabel("t [s]")
-    save(fig, folder, "errors.png")
+    panels = [(sym + "_e [m]", [(None, error(c, k), "actual")]) for k, sym in AXES]
+    stacked(c, title, folder, "errors.png", "tracking error (actual - desired)", panels)
 
 
 def plot_attitude(c, title, folder):
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
-    for ax, ang, sym in zip(axes, ["phi", "theta"], ["φ", "θ"]):
-        ax.plot(c["t"], c[ang + "_d"], label=sym + "_d", **DESIRED)
-        ax.plot(c["t"], c[ang], label=sym, color="tab:blue")
-        ax.set_ylabel(sym + " [rad]")
-        ax.legend(loc="upper right")
-        ax.grid(True)
-    axes[0].set_title(title + ": attitude against desired")
-    axes[-1].set_xlabel("t [s]")
-    save(fig, folder, "attitude.png")
+    panels = [(sym + " [rad]", [(sym + "_d", c[k + "_d"], "desired"), (sym, c[k], "actual")]) for k, sym in ANGLES]
+    stacked(c, title, folder, "attitude.png", "attitude against desired", panels, height=5.5)
 
 
 def plot_inputs(c, title, folder):
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
-    for ax, name, unit in zip(axes, ["U1", "U2", "U3"], ["N", "N m", "N m"]):
-        ax.plot(c["t"], c[name], color="tab:green", linewidth=0.8)
-        ax.set_ylabel(f"{name} [{unit}]")
-        ax.grid(True)
-    axes[0].set_title(title + ": control inputs")
-    axes[-1].set_xlabel("t [s]")
-    save(fig, folder, "inputs.png")
+    panels = [(f"{n} [{u}]", [(None, c[n], "input")]) for n, u in [("U1", "N"), ("U2", "N m"), ("U3", "N m")]]
+    stacked(c, title, folder, "inputs.png", "control inputs", panels)
 
 
 def main(folder):
