@@ -82,7 +82,8 @@ std::string prepare(const CommonOptions& o, const std::string& controller, RunCo
 std::string write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
-  return out.good() ? "" : "cannot write " + path;
+  out.close();  // the buffer reaches the file only here: check after it
+  return out.fail() ? "cannot write " + path : "";
 }
 
 // One closed-loop run into `dir`: trajectory.csv, summary.json and (unless disabled) the plots.

@@ -42,7 +42,8 @@ RunSummary summarize(ScenarioKind scenario, const RunResult& run) {
   std::array<double, 3> dU{0, 0, 0};
   long n_dU = 0;
   const Sample* prev = nullptr;
-  double last_eta_out = 0.0;
+  bool eta_inside = false;  // inside the band since the last sample outside it
+  double eta_inside_from = kNaN;
   for (const Sample& s : run.samples) {
     const double e[3] = {s.nav.xi - s.ref.pos[0], s.nav.eta - s.ref.pos[1], s.nav.zeta - s.ref.pos[2]};
     if (s.t_s >= kSteadyFrom_s) {
@@ -59,7 +60,12 @@ RunSummary summarize(ScenarioKind scenario, const RunResult& run) {
       ++n_dU;
     }
     prev = &s;
-    if (std::fabs(e[1]) > kConvergedBand_m) last_eta_out = s.t_s;
+    if (std::fabs(e[1]) > kConvergedBand_m) {
+      eta_inside = false;
+    } else if (!eta_inside) {
+      eta_inside = true;
+      eta_inside_from = s.t_s;
+    }
     widen(sum.phi_range, s.nav.phi);
     widen(sum.theta_range, s.nav.theta);
     sum.peak_abs_U[0] = std::max(sum.peak_abs_U[0], std::fabs(s.U.U1));
@@ -71,8 +77,7 @@ RunSummary summarize(ScenarioKind scenario, const RunResult& run) {
     sum.mean_abs_dU_after_100s[i] = n_dU ? dU[i] / n_dU : kNaN;
     if (!n_steady) sum.error_band_after_100s[i] = {kNaN, kNaN};
   }
-  const bool converged = !run.samples.empty() && last_eta_out < run.samples.back().t_s;
-  sum.eta_convergence_s = converged ? last_eta_out : kNaN;
+  sum.eta_convergence_s = eta_inside ? eta_inside_from : kNaN;
 
   if (scenario == ScenarioKind::Depth) {
     const size_t n = std::size(kDepthSteps);

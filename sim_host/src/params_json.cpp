@@ -167,6 +167,17 @@ std::string apply_params(const json& doc, SimParams& out) {
                                  return read_object(lj, "actuators.limit", limit_fields(p.actuator_limit));
                                }}});
         }},
+       {"thrusters",
+        [&](const json& tj) {
+          ThrusterParams<double>& t = p.thrusters;
+          return read_object(tj, "thrusters",
+                             {{"C_T_fwd", &t.C_T_fwd, kPositive},
+                              {"C_T_rev", &t.C_T_rev, kPositive},
+                              {"C_Q", &t.C_Q, kNonNegative},
+                              {"b", &t.b, kPositive},
+                              {"omega_max_rad_s", &t.omega_max, kPositive},
+                              {"tau_m_s", &t.tau_m, kNonNegative}});
+        }},
        {"comment", [](const json&) { return std::string(); }}});
   if (!err.empty()) return err == " must be an object" ? "the parameter file must hold a JSON object" : err;
   out = p;
@@ -208,7 +219,14 @@ json params_to_json(const SimParams& p) {
             {"max_attitude_rad", c.max_attitude},
             {"min_planar_speed_m_s", c.reference.min_planar_speed},
             {"max_tilt_rad", c.reference.max_tilt}}},
-          {"actuators", {{"limit", limit_json(p.actuator_limit)}}}};
+          {"actuators", {{"limit", limit_json(p.actuator_limit)}}},
+          {"thrusters",
+           {{"C_T_fwd", p.thrusters.C_T_fwd},
+            {"C_T_rev", p.thrusters.C_T_rev},
+            {"C_Q", p.thrusters.C_Q},
+            {"b", p.thrusters.b},
+            {"omega_max_rad_s", p.thrusters.omega_max},
+            {"tau_m_s", p.thrusters.tau_m}}}};
 }
 
 }  // namespace quv::sim

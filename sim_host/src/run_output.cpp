@@ -111,7 +111,8 @@ std::string write_json(const std::string& path, const json& doc) {
   std::ofstream out(path);
   if (!out) return "cannot write " + path;
   out << doc.dump(2) << "\n";
-  return out.good() ? "" : "error while writing " + path;
+  out.close();  // the buffer reaches the file only here: check after it
+  return out.fail() ? "error while writing " + path : "";
 }
 
 }  // namespace quv::sim

@@ -150,12 +150,10 @@ TEST(Summarize, EtaOutsideOnlyAtTheLastButOneSample) {
   EXPECT_GE(t, 150.0);  // it was outside at 150
 }
 
-// BUG (pinned): metrics.cpp line 62 records the time of the LAST sample outside the band and
-// line 75 reports that as the convergence time, so the figure is a time at which |η_e| > 0.1 m,
-// contrary to metrics.hpp ("from then on |η_e| <= kConvergedBand_m"). The depth settling time in
-// the same file (line 28) takes the first sample inside instead. With kRows |η_e| is 0.5 at 0 s,
-// 0.3 at 50 s and inside from 100 s on: the answer is 100 s; summarize() gives 50 s. A run that is
-// outside only at its first sample (t = 0) reports 0 s, the same as one that was never outside.
+// The convergence time is the first sample of the final stretch inside the band ("from then on
+// |η_e| <= kConvergedBand_m"), like the depth settling time. With kRows |η_e| is 0.5 at 0 s, 0.3
+// at 50 s and inside from 100 s on: 100 s. (This pinned a defect, since fixed: the time of the
+// last sample outside was reported, 50 s here.)
 TEST(Summarize, EtaConvergenceTimeIsTheFirstSampleOfTheFinalStretchInside) {
   EXPECT_DOUBLE_EQ(summarize(ScenarioKind::Helix, make_run(kRows)).eta_convergence_s, 100.0);
   const RunResult first_out = make_run({{0.0, 0, 0.5, 0, 0, 0, 0, 0, 0},

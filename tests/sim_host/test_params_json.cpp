@@ -90,8 +90,8 @@ VehicleParams<double> odd_vehicle(double k) {
           -45.1 * k, -66.9 * k, -19.9 * k, -6.81 * k, -77.3 * k};
 }
 
-// Every field of the file different from its default. (thrusters are not part of the parameter
-// file: docs/parameters.md lists no key for them, so they keep their defaults here.)
+// Every field of the file different from its default (raw_max, the ESC protocol's resolution,
+// is not a parameter).
 SimParams odd_params() {
   SimParams p;
   p.plant = odd_vehicle(1.0);
@@ -107,6 +107,12 @@ SimParams odd_params() {
   p.nitsmc.ch[2] = {13.0, 11.0, 7.0, 4.5, 0.05};
   p.bsc = {{5.5, 6.5, 7.5}};
   p.actuator_limit = {kInf, 9.75, 10.25};
+  p.thrusters.C_T_fwd = 4.5e-4;
+  p.thrusters.C_T_rev = 3.25e-4;
+  p.thrusters.C_Q = 0.0;  // zero is allowed for the reaction torque
+  p.thrusters.b = 0.275;
+  p.thrusters.omega_max = 400.0;
+  p.thrusters.tau_m = 0.0625;
   return p;
 }
 
@@ -150,8 +156,23 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
                        {"max_attitude_rad", 1.5},
                        {"min_planar_speed_m_s", 1e-9},
                        {"max_tilt_rad", 1.4}}},
-                     {"actuators", {{"limit", limit}}}};
-  EXPECT_EQ(doc, want) << doc.dump(2);
+                     {"actuators", {{"limit", limit}}},
+                     // T200 at 20 V (docs/allocation.md): 3900 rev/min, 6.7 / 5.05 kgf, 1.10 N m, b = 0.30 m.
+                     {"thrusters",
+                      {{"C_T_fwd", 6.7 * 9.80665 / std::pow(3900.0 * 2.0 * M_PI / 60.0, 2)},
+                       {"C_T_rev", 5.05 * 9.80665 / std::pow(3900.0 * 2.0 * M_PI / 60.0, 2)},
+                       {"C_Q", 1.10 / std::pow(3900.0 * 2.0 * M_PI / 60.0, 2)},
+                       {"b", 0.30},
+                       {"omega_max_rad_s", 3900.0 * 2.0 * M_PI / 60.0},
+                       {"tau_m_s", 0.05}}}};
+  ASSERT_EQ(doc.size(), want.size());
+  for (const auto& [key, value] : want.items()) {
+    if (key != "thrusters") {
+      EXPECT_EQ(doc[key], value) << key;
+      continue;
+    }
+    for (const auto& [k, v] : value.items()) EXPECT_NEAR(doc[key][k].get<double>(), v.get<double>(), 1e-12 * std::fabs(v.get<double>())) << k;
+  }
 }
 
 TEST(ParamsJson, EmptyDocumentAndCommentChangeNothing) {

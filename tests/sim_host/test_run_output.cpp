@@ -276,10 +276,9 @@ TEST(TrajectoryCsv, WriteErrorIsReported) {
   EXPECT_TRUE(contains(err, "error while writing /dev/full")) << "'" << err << "'";
 }
 
-// BUG (pinned): run_output.cpp lines 110-115: write_json checks out.good() before the ofstream
-// is flushed or closed, so a write that fails when the buffer goes out (disk full, I/O error)
-// is reported as success (""). write_trajectory_csv and write_replay_csv check fclose() and do
-// report it (test above and test_replay). Evidence: write_json("/dev/full", {"a": 1}) returns "".
+// A write that fails when the buffer goes out (disk full, I/O error) is reported, as
+// write_trajectory_csv and write_replay_csv report it. (This pinned a defect, since fixed:
+// write_json checked the stream before it was flushed, and /dev/full came back as success.)
 TEST(WriteJson, WriteErrorIsReported) {
   if (!have_dev_full()) GTEST_SKIP() << "no /dev/full";
   const std::string err = write_json("/dev/full", json{{"a", 1}});
