@@ -72,9 +72,8 @@ Rejection FlightController::on_nav(uint8_t source, const dronecan::NavigationSta
   if (source != cfg_.nodes.navigation) return reject(Rejection::kNavFromUnknownNode);
   const float v[10] = {m.xi, m.eta, m.zeta, m.phi, m.theta, m.u, m.v, m.w, m.p, m.q};
   if (!all_finite(v, 10)) return reject(Rejection::kNavNonFinite);
-  if (!nav_state_valid(NavState<Scalar>{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]},
-                       cfg_.controller.max_attitude))
-    return reject(Rejection::kNavAttitude);
+  const NavState<Scalar> x{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]};
+  if (!nav_state_valid(x, cfg_.controller.max_attitude)) return reject(Rejection::kNavAttitude);
   // Plausible magnitudes: a state beyond these is a sensor fault, not a vehicle.
   for (int i = 0; i < 3; ++i)
     if (std::fabs(v[i]) > kMaxNavPosition_m) return reject(Rejection::kNavImplausible);
@@ -87,7 +86,7 @@ Rejection FlightController::on_nav(uint8_t source, const dronecan::NavigationSta
     if (nav_stamp_us_ - m.timestamp_usec <= kNavReorderWindow_us) return reject(Rejection::kNavOutOfOrder);
     ++counters_.nav_time_resets;
   }
-  nav_ = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]};
+  nav_ = x;
   nav_stamp_us_ = m.timestamp_usec;
   nav_rx_us_ = now_us;
   have_nav_ = true;
