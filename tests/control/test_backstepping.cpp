@@ -11,6 +11,7 @@
 #include "quv/control/paper_defaults.hpp"
 #include "quv/control/reference.hpp"
 #include "quv/control/vehicle_model.hpp"
+#include "pose_kinematics_by_hand.hpp"
 #include "quv/sim/rk4.hpp"
 
 namespace {
@@ -21,7 +22,7 @@ using quv::NavState;
 using quv::TrackingError;
 using quv::TrajectoryPoint;
 using quv::VirtualControl;
-using Vec5 = Eigen::Matrix<double, 5, 1>;
+using Vec5 = quv::testing::Pose;
 
 // accel_command = α̇ - c e2 - (ζ^B, sφ_e, cφ sθ_e), each channel by hand.
 TEST(Backstepping, AccelCommandByHand) {
@@ -58,13 +59,7 @@ const double kC[3] = {5.0, 2.5, 6.0};
 // The state τ seconds after x: pose moved with x's body velocities through (5) (E2, ψ ≡ 0), written
 // by hand; w, p, q moved with the accelerations a. Central differences are exact to O(τ²) with this.
 NavState<double> advance(const NavState<double>& x, const ChannelAccel<double>& a, double tau) {
-  auto f = [&](const Vec5& s) {
-    const double cf = std::cos(s(3)), sf = std::sin(s(3)), ct = std::cos(s(4)), st = std::sin(s(4));
-    Vec5 d;
-    d << x.u * ct + x.v * sf * st + x.w * cf * st, x.v * cf - x.w * sf, -x.u * st + x.v * ct * sf + x.w * cf * ct,
-        x.p + x.q * sf * std::tan(s(4)), x.q * cf;
-    return d;
-  };
+  auto f = [&](const Vec5& s) { return quv::testing::pose_rate_eq5(x, s); };
   Vec5 s;
   s << x.xi, x.eta, x.zeta, x.phi, x.theta;
   s = quv::sim::rk4_step(f, s, tau);

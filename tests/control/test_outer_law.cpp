@@ -9,6 +9,7 @@
 #include "quv/control/frames.hpp"
 #include "quv/control/outer_law.hpp"
 #include "quv/control/reference.hpp"
+#include "pose_kinematics_by_hand.hpp"
 #include "quv/sim/rk4.hpp"
 
 namespace {
@@ -17,7 +18,7 @@ using quv::DesiredMotion;
 using quv::NavState;
 using quv::TrackingError;
 using quv::TrajectoryPoint;
-using Vec5 = Eigen::Matrix<double, 5, 1>;
+using Vec5 = quv::testing::Pose;
 
 const double kInf = std::numeric_limits<double>::infinity();
 
@@ -41,13 +42,7 @@ DesiredMotion<double> dm(const TrajectoryPoint<double>& p) {
 // Pose (ξ, η, ζ, φ, θ) moved by constant body velocities through eq. (5) with E2 and ψ ≡ 0, written
 // out by hand (independent of rotation_body_to_earth): RK4 over ±h from the state x.
 Vec5 pose_after(const NavState<double>& x, double dt) {
-  auto f = [&](const Vec5& s) {
-    const double cf = std::cos(s(3)), sf = std::sin(s(3)), ct = std::cos(s(4)), st = std::sin(s(4));
-    Vec5 d;
-    d << x.u * ct + x.v * sf * st + x.w * cf * st, x.v * cf - x.w * sf, -x.u * st + x.v * ct * sf + x.w * cf * ct,
-        x.p + x.q * sf * std::tan(s(4)), x.q * cf;
-    return d;
-  };
+  auto f = [&](const Vec5& s) { return quv::testing::pose_rate_eq5(x, s); };
   Vec5 s0;
   s0 << x.xi, x.eta, x.zeta, x.phi, x.theta;
   // Ten sub-steps keep the RK4 truncation far below the finite-difference tolerance.
