@@ -98,12 +98,15 @@ StepOutput FcNode::tick(uint64_t now_us) {
   node_.publish(cmd, kPrioEscCommand);
 
   // NodeStatus at 1 Hz; at once on a mode change; and when inputs were rejected, after at least
-  // kStatusMinTicks steps (ticks, not time: in lockstep before the start, time stands still).
+  // kStatusMinTicks steps. "1 Hz" is one second of node time or one second's worth of ticks,
+  // whichever comes first: in lockstep before the start, time stands still, and a node that joins
+  // the bus then must still hear us.
   const bool mode_changed = fc_.mode() != last_mode_;
   const bool new_rejections = fc_.counters().total_rejected() != rejected_at_status_;
   ++ticks_since_status_;
+  const uint32_t ticks_per_second = cfg_.loop_hz >= 1.0 ? uint32_t(cfg_.loop_hz + 0.5) : 1u;
   if (mode_changed || !status_sent_ || now_us - last_status_us_ >= 1000000 ||
-      (new_rejections && ticks_since_status_ >= kStatusMinTicks))
+      ticks_since_status_ >= ticks_per_second || (new_rejections && ticks_since_status_ >= kStatusMinTicks))
     send_node_status(now_us, out);
   last_mode_ = fc_.mode();
   return out;

@@ -35,7 +35,8 @@ class FcNode {
   /// host loop steps once per new one).
   int poll(uint64_t now_us);
   /// One control period: step the controller, send the ESC command, and the NodeStatus when due
-  /// (1 Hz, at once on a mode change, and within 10 steps of a rejected input).
+  /// (1 Hz of node time or of ticks, at once on a mode change, and within 10 steps of a rejected
+  /// input).
   StepOutput tick(uint64_t now_us);
 
   const FlightController& controller() const { return fc_; }
