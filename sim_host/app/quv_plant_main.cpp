@@ -104,11 +104,15 @@ int main(int argc, char** argv) {
   // controller can be armed against a fresh state.
   if (start_on_arm) {
     const uint64_t give_up = wall.now_us() + 120'000'000;
+    uint64_t next_heartbeat = 0;
     while (!fc_armed(node.fc_mode())) {
       if (hal::stop_requested()) return fail(1, "stopped before the flight controller armed");
       if (wall.now_us() > give_up) return fail(1, "the flight controller did not arm within 120 s");
       node.publish_nav(0);
-      node.publish_node_status(0);
+      if (wall.now_us() >= next_heartbeat) {  // 1 Hz of wall time while simulated time stands still
+        node.publish_node_status(0);
+        next_heartbeat = wall.now_us() + 1'000'000;
+      }
       const uint64_t until = wall.now_us() + 20'000;
       while (wall.now_us() < until) {
         hal::wait_readable(can.native_handle(), 5);
