@@ -31,7 +31,8 @@ usage: tools/vcan-vm.sh [options] -- COMMAND [ARGS...]
   --verbose          print the VM's console log
   --keep             keep the run's work folder (console, output, initramfs) and print its path
 environment: QUV_VCAN_VM_CACHE (cache folder), QUV_VCAN_VM_MEM (guest MiB),
-  QUV_VCAN_VM_BOOT (pvh|bzimage), QUV_VCAN_VM_ACCEL (auto|tcg|kvm),
+  QUV_VCAN_VM_BOOT (pvh|bzimage), QUV_VCAN_VM_ACCEL (auto|tcg|kvm; auto: KVM if /dev/kvm is
+  writable and a trial boot works, remembered in the cache as kvm-verdict),
   QUV_VCAN_VM_REFRESH=1 (re-resolve the kernel package and fetch it if newer)
 EOF
 }
@@ -315,7 +316,7 @@ run_vm() {
   local accel=(-accel tcg -cpu max)
   case ${QUV_VCAN_VM_ACCEL:-auto} in
     kvm) accel=(-accel kvm -cpu host) ;;
-    auto) if [ -w /dev/kvm ]; then accel=(-accel kvm -cpu host); fi ;;
+    auto) if [ "$kvm_verdict" != broken ] && [ -w /dev/kvm ]; then accel=(-accel kvm -cpu host); fi ;;
   esac
   : >"$work/console.log"; : >"$work/out.log"; : >"$work/status.log"
   vm_rc=0
@@ -343,6 +344,24 @@ console_tail() {
   fi
   if [ -s "$work/qemu.log" ]; then sed 's/^/  qemu: /' "$work/qemu.log" | tail -5 >&2; fi
 }
+
+# A /dev/kvm is not a working KVM: on some nested hosts the guest stops with "KVM internal error"
+# or hangs in the host kernel, and qemu does not exit. In auto mode a host's KVM gets one trial
+# boot of an empty payload (a few seconds when it works); its verdict is kept in the cache.
+kvm_verdict=untried
+[ -f "$cache/kvm-verdict" ] && kvm_verdict=$(cat "$cache/kvm-verdict")
+if [ "${QUV_VCAN_VM_ACCEL:-auto}" = auto ] && [ -w /dev/kvm ] && [ "$kvm_verdict" = untried ]; then
+  mkdir -p "$work/kt/.quv-vcan-vm"
+  echo "QVV_BUDGET=20" >"$work/kt/.quv-vcan-vm/params"
+  echo "exit 0" >"$work/kt/.quv-vcan-vm/run.sh"
+  (cd "$work/kt" && find . -mindepth 1 -print0 | "$bb" cpio -o -0 -H newc -R 0:0 2>/dev/null) | cat "$base" - >"$work/kvmtest.cpio"
+  kvm_verdict=trial
+  run_vm "$work/kvmtest.cpio" bzimage 30 512
+  if [ "$vm_status" = "exit 0" ]; then kvm_verdict=ok; else kvm_verdict=broken; fi
+  msg "KVM trial boot: $kvm_verdict${vm_status:+ ($vm_status)}; kept in $cache/kvm-verdict"
+  echo "$kvm_verdict" >"$cache/kvm-verdict"
+  rm -rf "$work/kt" "$work/kvmtest.cpio"
+fi
 
 # A new kernel cache gets one test boot through PVH (the faster way); if that fails, the
 # cache says bzimage from then on.
