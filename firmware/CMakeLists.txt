@@ -1,6 +1,7 @@
 # The flight-controller app (target-independent) and one folder per target.
 add_library(quv_fw_app STATIC
   app/src/boot_report.cpp
+  app/src/esc_monitor.cpp
   app/src/fc_config.cpp
   app/src/reference_source.cpp
   app/src/flight_controller.cpp

@@ -30,8 +30,9 @@ void print_status(const fw::FcNode& node, const hal::HostCanPort& can, uint64_t 
   for (size_t i = 0; i < dronecan::kRxRejectCount; ++i)
     if (rx.rejected[i]) std::fprintf(stderr, " %s=%u", dronecan::rx_reject_name(static_cast<dronecan::RxReject>(i)), rx.rejected[i]);
   const hal::CanPortStats ps = node.node().port_stats();
-  std::fprintf(stderr, " error_frames=%llu tx_dropped=%llu failsafes=%u%s\n", (unsigned long long)ps.error_frames,
-               (unsigned long long)ps.tx_dropped, c.failsafe_entries, can.link_counters().c_str());
+  std::fprintf(stderr, " error_frames=%llu tx_dropped=%llu failsafes=%u esc_failsafes=%u escs_seen=0x%X%s\n",
+               (unsigned long long)ps.error_frames, (unsigned long long)ps.tx_dropped, c.failsafe_entries,
+               c.esc_failsafe_entries, unsigned(fc.escs().seen_mask()), can.link_counters().c_str());
 }
 
 }  // namespace
@@ -106,6 +107,7 @@ int main(int argc, char** argv) {
         rc = 1;
         break;
       }
+      node.keep_alive(wall.now_us());  // the plant's time stands still while it waits
       if (status_every_s > 0 && wall.now_us() >= next_status) {
         print_status(node, *can, sim.now_us());
         next_status += uint64_t(status_every_s * 1e6);

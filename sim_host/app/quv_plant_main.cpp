@@ -134,6 +134,15 @@ int main(int argc, char** argv) {
   int rc = 0;
   uint64_t t_us = 0, next_esc_us = 0, next_status_us = 0;
   const uint64_t wall_start = wall.now_us();
+  // NodeStatus at 1 Hz of simulated time or of wall time, whichever comes first: in lockstep
+  // either can run ahead, and DroneCAN tools call a node offline after 3 s of their clock.
+  uint64_t next_status_wall_us = wall_start;
+  auto heartbeat = [&](uint64_t sim_us) {
+    if (sim_us < next_status_us && wall.now_us() < next_status_wall_us) return;
+    node.publish_node_status(sim_us);
+    next_status_us = sim_us + 1'000'000;
+    next_status_wall_us = wall.now_us() + 1'000'000;
+  };
   while (!hal::stop_requested() && t_us <= end_us) {
     sim.set(t_us);
     if (!lockstep) {  // real time: wait for this period's start on the wall clock
@@ -145,10 +154,7 @@ int main(int argc, char** argv) {
       node.publish_esc_status();
       next_esc_us += esc_period_us;
     }
-    if (t_us >= next_status_us) {
-      node.publish_node_status(t_us);
-      next_status_us += 1'000'000;
-    }
+    heartbeat(t_us);
     if (lockstep) {
       const uint64_t deadline = wall.now_us() + uint64_t(answer_timeout_s * 1e6);
       while (node.poll(t_us) == 0) {
@@ -160,6 +166,7 @@ int main(int argc, char** argv) {
           break;
         }
         hal::wait_readable(can->native_handle(), 50);
+        heartbeat(t_us);  // simulated time stands still while the flight controller thinks
       }
       if (rc) break;
     }

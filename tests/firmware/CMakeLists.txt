@@ -2,6 +2,8 @@
 # (FlightController) and through FcNode on the in-process loopback bus with hand-made frames.
 quv_test(test_flight_controller unit test_flight_controller.cpp)
 target_link_libraries(test_flight_controller PRIVATE quv_fw_app quv_hal_loopback)
+quv_test(test_esc_monitor unit test_esc_monitor.cpp)
+target_link_libraries(test_esc_monitor PRIVATE quv_fw_app)
 quv_test(test_fc_node unit test_fc_node.cpp)
 target_link_libraries(test_fc_node PRIVATE quv_fw_app quv_hal_loopback)
 quv_test(test_fc_law_path unit test_fc_law_path.cpp)

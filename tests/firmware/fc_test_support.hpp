@@ -17,6 +17,7 @@
 
 #include "quv/dronecan/can_id.hpp"
 #include "quv/dronecan/messages/esc_raw_command.hpp"
+#include "quv/dronecan/messages/log_message.hpp"
 #include "quv/dronecan/messages/message_helpers.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
@@ -297,8 +298,14 @@ class Rig {
   /// The FC's program stopping at t; checked and recorded as a tick.
   fw::StepOutput shutdown(uint64_t t_us) { return record(t_us, fc_.shutdown(t_us)); }
 
+  /// keep_alive at wall_us (between periods: no RawCommand); what it sent is recorded at wall_us.
+  void keep_alive(uint64_t wall_us) {
+    fc_.keep_alive(wall_us);
+    record(wall_us, fc_.controller().last_output(), 0);
+  }
+
   /// Checks and records what the FC put on the bus in the period that gave `out`.
-  fw::StepOutput record(uint64_t t_us, const fw::StepOutput& out) {
+  fw::StepOutput record(uint64_t t_us, const fw::StepOutput& out, int expected_raw_frames = 1) {
     int raw_frames = 0;
     hal::CanFrame f;
     while (spy_.receive(f)) {
@@ -306,6 +313,10 @@ class Rig {
       if (id.kind != dronecan::TransferKind::kMessage || id.source_node_id != kFcNode) continue;  // hand-made
       if (!f.extended || f.rtr || f.error || f.fd || f.len < 1 || f.len > 8) {
         ADD_FAILURE() << "malformed frame from the FC at t=" << t_us;
+        continue;
+      }
+      if (id.data_type_id == dronecan::LogMessage::kDataTypeId) {
+        take_log_frame(f, t_us);
         continue;
       }
       const uint8_t tail = f.data[f.len - 1];
@@ -344,7 +355,7 @@ class Rig {
         ADD_FAILURE() << "the FC sent data type " << id.data_type_id;
       }
     }
-    EXPECT_EQ(raw_frames, 1) << "one RawCommand per tick, t=" << t_us;
+    EXPECT_EQ(raw_frames, expected_raw_frames) << "one RawCommand per tick, none between, t=" << t_us;
     EXPECT_EQ(spy_.stats().rx_overruns, 0u) << "the test lost frames it watches";
     return out;
   }
@@ -369,6 +380,12 @@ class Rig {
 
   std::vector<RawRecord> raw;
   std::vector<StatusRecord> status;
+  struct LogRecord {
+    uint64_t t_us;
+    uint8_t level;
+    std::string text;
+  };
+  std::vector<LogRecord> logs;
 
  private:
   hal::LoopbackBus bus_;
@@ -379,6 +396,28 @@ class Rig {
   fw::FcNode fc_;
   std::map<std::pair<uint16_t, uint8_t>, uint8_t> tids_;
   uint8_t raw_tid_ = 0;
+  // LogMessages are multi-frame (up to 122 bytes, more than the receiver buffers): put together
+  // here from the tail bits, the transfer CRC checked against the codec's definition.
+  void take_log_frame(const hal::CanFrame& f, uint64_t t_us) {
+    const uint8_t tail = f.data[f.len - 1];
+    const bool start = (tail & 0x80u) != 0, end = (tail & 0x40u) != 0;
+    if (start) log_stream_.clear();
+    log_stream_.insert(log_stream_.end(), f.data, f.data + f.len - 1);
+    if (!end) return;
+    size_t skip = 0;
+    if (!start) {  // multi-frame: the stream begins with the CRC, low byte first
+      ASSERT_GE(log_stream_.size(), 2u);
+      const uint16_t crc = uint16_t(log_stream_[0] | (log_stream_[1] << 8));
+      EXPECT_EQ(crc, dronecan::transfer_crc(dronecan::LogMessage::kSignature, log_stream_.data() + 2,
+                                            log_stream_.size() - 2))
+          << "LogMessage CRC at t=" << t_us;
+      skip = 2;
+    }
+    dronecan::LogMessage m;
+    EXPECT_TRUE(dronecan::decode(log_stream_.data() + skip, log_stream_.size() - skip, m)) << "LogMessage at t=" << t_us;
+    logs.push_back({t_us, m.level, std::string(m.text, m.text_len)});
+  }
+  std::vector<uint8_t> log_stream_;
 };
 
 }  // namespace quv::fwtest

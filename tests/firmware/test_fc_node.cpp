@@ -246,6 +246,185 @@ TEST(FcNodeShutdown, StoppingMidFlightSendsAZeroCommandAtOnce) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// 4b. The ESC failsafe: reports from the ESC node (docs/bus.md) judged against what was sent
+
+constexpr uint32_t kEscStatusTimeoutUs = 500000;  // README failsafe table: silent for 500 ms
+constexpr uint32_t kEscSpeedFaultUs = 500000;     // speed off by > 25 % of omega_max for 500 ms
+constexpr double kOmegaMaxRpm = 3900.0;           // thruster_params.hpp: ±8191 steps = ±3900 rpm
+
+// Hold armed at t = 0 with the four ESCs reporting at 10 Hz what they were last sent (an ESC that
+// keeps up); `report` may change or drop a report (false: that ESC sends nothing).
+struct EscFlight {
+  Rig rig;
+  uint32_t errors[4] = {0, 0, 0, 0};
+  template <class Report> void fly(uint64_t from, uint64_t to, Report&& report) {
+    for (uint64_t t = from; t <= to; t += kPeriodUs) {
+      if (t % 100000 == 0) {
+        for (uint8_t i = 0; i < 4; ++i) {
+          EscStatus s;
+          const int16_t sent = rig.raw.empty() ? 0 : rig.raw.back().raw[i];
+          s.rpm = static_cast<int32_t>(std::lround(sent * kOmegaMaxRpm / 8191.0));
+          s.esc_index = i;
+          s.error_count = errors[i];
+          if (report(t, s)) rig.send(s, kNavNode);
+        }
+      }
+      rig.nav(t, moving_nav(t, 1.0f));
+      rig.tick(t);
+    }
+  }
+  void arm(uint64_t t) {
+    rig.send(arm_msg(ArmCommand::kModeArmedHold), kCommander);
+    rig.nav(t, moving_nav(t, 1.0f));
+  }
+  const StatusRecord* first_status_in(FlightMode m) const {
+    for (const StatusRecord& s : rig.status)
+      if (s.mode_at_tick == m) return &s;
+    return nullptr;
+  }
+  uint64_t last_live_command_us() const {
+    uint64_t last = 0;
+    for (const RawRecord& r : rig.raw)
+      if (!all_zero(r.raw)) last = r.t_us;
+    return last;
+  }
+};
+
+auto every_report = [](uint64_t, EscStatus&) { return true; };
+
+TEST(FcNodeEscFailsafe, EscsThatKeepUpFlyOn) {
+  EscFlight f;
+  f.fly(0, 0, every_report);
+  f.arm(0);
+  f.fly(kPeriodUs, 5000000, every_report);
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::Hold);
+  EXPECT_EQ(f.rig.ctl().counters().esc_failsafe_entries, 0u);
+  EXPECT_EQ(f.rig.ctl().escs().seen_mask(), 0xF);
+  EXPECT_GT(f.last_live_command_us(), 4900000u) << "holding against the motion needs thrust";
+  EXPECT_TRUE(f.rig.logs.empty());
+}
+
+TEST(FcNodeEscFailsafe, AnEscGoneSilentStopsAllFourWithTheReasonOnTheBus) {
+  EscFlight f;
+  f.fly(0, 0, every_report);
+  f.arm(0);
+  // ESC 2's last report is at 1.0 s: it is silent for more than 500 ms from the tick after 1.5 s.
+  auto esc2_stops = [](uint64_t t, EscStatus& s) { return s.esc_index != 2 || t <= 1000000; };
+  f.fly(kPeriodUs, 3000000, esc2_stops);
+  const uint64_t first_fault = 1000000 + kEscStatusTimeoutUs + kPeriodUs;
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::FailsafeEsc);
+  EXPECT_EQ(f.rig.ctl().counters().esc_failsafe_entries, 1u);
+  EXPECT_EQ(f.rig.ctl().counters().failsafe_entries, 1u);
+  EXPECT_EQ(f.last_live_command_us(), first_fault - kPeriodUs) << "the last live command is the tick before";
+  for (const RawRecord& r : f.rig.raw) {
+    if (r.t_us >= first_fault) {
+      EXPECT_TRUE(all_zero(r.raw)) << "t=" << r.t_us;
+    }
+  }
+  // NodeStatus: mode 5 and ERROR in the tick it happened, and in every one after.
+  const StatusRecord* s = f.first_status_in(FlightMode::FailsafeEsc);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->t_us, first_fault);
+  for (const StatusRecord& r : f.rig.status) {
+    if (r.t_us < first_fault) continue;
+    EXPECT_EQ(r.s.vssc & kModeBits, 5) << r.t_us;
+    EXPECT_EQ(r.s.health, NodeStatus::kHealthError) << r.t_us;
+  }
+  // And a LogMessage that names the ESC and the reason, once.
+  ASSERT_EQ(f.rig.logs.size(), 1u);
+  EXPECT_EQ(f.rig.logs[0].t_us, first_fault);
+  EXPECT_EQ(f.rig.logs[0].level, dronecan::LogMessage::kError);
+  EXPECT_EQ(f.rig.logs[0].text, "failsafe: ESC 2 (M3) silent for 510 ms");
+  // Re-arming is refused while ESC 2 stays silent ...
+  f.arm(3010000);
+  f.fly(3010000, 3100000, esc2_stops);
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::FailsafeEsc);
+  EXPECT_EQ(f.rig.ctl().counters().rejected[static_cast<int>(Rejection::kArmWithSilentEsc)], 1u);
+  // ... and taken once it reports again; the thrusters run again.
+  f.fly(3110000, 3200000, every_report);
+  f.arm(3210000);
+  f.fly(3210000, 4000000, every_report);
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::Hold);
+  EXPECT_GT(f.last_live_command_us(), 3900000u);
+  EXPECT_EQ(f.rig.ctl().counters().esc_failsafe_entries, 1u);
+}
+
+TEST(FcNodeEscFailsafe, AnEscThatNeverReportedIsNotSilent) {
+  // A bus whose ESCs send no Status (not every ESC does) must still fly.
+  EscFlight f;
+  auto no_esc3 = [](uint64_t, EscStatus& s) { return s.esc_index != 3; };
+  f.fly(0, 0, no_esc3);
+  f.arm(0);
+  f.fly(kPeriodUs, 2000000, no_esc3);
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::Hold);
+  EXPECT_EQ(f.rig.ctl().escs().seen_mask(), 0x7);
+}
+
+TEST(FcNodeEscFailsafe, AnEscFarFromItsCommandForHalfASecond) {
+  EscFlight f;
+  f.fly(0, 0, every_report);
+  f.arm(0);
+  // From 1.0 s ESC 1 reports 1,500 rpm more than it was sent (stuck, or its propeller lost):
+  // beyond the 975 rpm tolerance (25 % of 3,900).
+  auto esc1_off = [](uint64_t t, EscStatus& s) {
+    if (s.esc_index == 1 && t >= 1000000) s.rpm += 1500;
+    return true;
+  };
+  f.fly(kPeriodUs, 2000000, esc1_off);
+  const uint64_t first_fault = 1000000 + kEscSpeedFaultUs + kPeriodUs;
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::FailsafeEsc);
+  EXPECT_EQ(f.last_live_command_us(), first_fault - kPeriodUs);
+  ASSERT_EQ(f.rig.logs.size(), 1u);
+  EXPECT_EQ(f.rig.logs[0].t_us, first_fault);
+  EXPECT_EQ(f.rig.logs[0].text.rfind("failsafe: ESC 1 (M2) speed: 1", 0), 0u) << f.rig.logs[0].text;
+  EXPECT_NE(f.rig.logs[0].text.find(" rpm from its command for over 500 ms"), std::string::npos) << f.rig.logs[0].text;
+}
+
+TEST(FcNodeEscFailsafe, SpeedWithinToleranceIsNoFault) {
+  EscFlight f;
+  f.fly(0, 0, every_report);
+  f.arm(0);
+  auto esc1_lags = [](uint64_t, EscStatus& s) {
+    if (s.esc_index == 1) s.rpm += 900;  // within 975 rpm
+    return true;
+  };
+  f.fly(kPeriodUs, 3000000, esc1_lags);
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::Hold);
+}
+
+TEST(FcNodeEscFailsafe, RisingErrorCountStopsTheThrusters) {
+  EscFlight f;
+  f.fly(0, 0, every_report);
+  f.arm(0);
+  // ESC 0 counts 3 errors per report from 1.0 s: 30 a second, more than 10 within 1 s.
+  auto esc0_errors = [&f](uint64_t t, EscStatus& s) {
+    if (s.esc_index == 0 && t >= 1000000) s.error_count = f.errors[0] += 3;
+    return true;
+  };
+  f.fly(kPeriodUs, 3000000, esc0_errors);
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::FailsafeEsc);
+  const uint64_t last = f.last_live_command_us();
+  EXPECT_GE(last, 1000000u);
+  EXPECT_LT(last, 2000000u) << "within the first second of errors";
+  ASSERT_EQ(f.rig.logs.size(), 1u);
+  EXPECT_EQ(f.rig.logs[0].text.rfind("failsafe: ESC 0 (M1) errors: ", 0), 0u) << f.rig.logs[0].text;
+  EXPECT_NE(f.rig.logs[0].text.find(" new within 1000 ms"), std::string::npos) << f.rig.logs[0].text;
+}
+
+TEST(FcNodeEscFailsafe, AFewErrorsASecondAreNoFault) {
+  EscFlight f;
+  f.fly(0, 0, every_report);
+  f.arm(0);
+  auto esc0_errors = [&f](uint64_t t, EscStatus& s) {
+    if (s.esc_index == 0 && t % 200000 == 0) s.error_count = ++f.errors[0];  // 5 a second
+    return true;
+  };
+  f.fly(kPeriodUs, 4000000, esc0_errors);
+  EXPECT_EQ(f.rig.ctl().mode(), FlightMode::Hold);
+  EXPECT_GE(f.errors[0], 19u);
+}
+
+// ---------------------------------------------------------------------------------------------
 // 5. Setpoints over the bus
 
 TEST(FcNodeSetpoint, BadSetpointsCountedAndHoldShownInNodeStatus) {
@@ -790,8 +969,16 @@ struct FuzzStats {
   uint32_t huge_nav_taken = 0, huge_scale_taken = 0;
 };
 
+// The ESC checks off: the fuzzer's random ESC reports would stop every flight, and the model below
+// has no ESC monitor. The ESC failsafe has its own tests (test_esc_monitor.cpp, FcNodeEscFailsafe).
+fw::FcConfig fuzz_config() {
+  fw::FcConfig cfg = fw::default_fc_config();
+  cfg.escs.status_timeout_us = cfg.escs.error_window_us = cfg.escs.speed_fault_us = 0;
+  return cfg;
+}
+
 FuzzStats run_fuzz(uint32_t seed, int ticks) {
-  Rig rig;
+  Rig rig(fuzz_config());
   Fuzz z(seed);
   Model model;
   dronecan::Receiver shadow;
@@ -1053,6 +1240,34 @@ TEST(FcNodeStatus, OneHertzAndAtOnceOnAModeChange) {
   }
   // No mode change and no rejected input: not more often than 1 Hz.
   EXPECT_LE(rig.status.size(), 6u + 4u + 2u);
+}
+
+// In lockstep, node time is the plant's and stands still while the plant waits: the host loop's
+// keep_alive on its own clock keeps NodeStatus at 1 Hz of that clock.
+TEST(FcNodeStatus, KeepAliveBeatsOnTheWallClockWhileNodeTimeStandsStill) {
+  Rig rig;
+  rig.keep_alive(5000000);  // before any period: at once, the node is on the bus
+  ASSERT_EQ(rig.status.size(), 1u);
+  EXPECT_EQ(rig.status[0].s.uptime_sec, 0u);
+  rig.tick(0);  // the first period: the status just sent stands
+  ASSERT_EQ(rig.status.size(), 1u);
+  // 10 s of wall time, looked at every 30 ms, node time at 0: one status per second of it.
+  for (uint64_t w = 5000000; w <= 15020000; w += 30000) rig.keep_alive(w);  // to 15.02 s
+  ASSERT_EQ(rig.status.size(), 1u + 10u);
+  for (size_t i = 1; i < rig.status.size(); ++i) {
+    EXPECT_GE(rig.status[i].t_us - rig.status[i - 1].t_us, 970000u);
+    EXPECT_LE(rig.status[i].t_us - rig.status[i - 1].t_us, 1030000u);
+    EXPECT_EQ(rig.status[i].s.uptime_sec, 0u) << "uptime is node time";
+    EXPECT_EQ(rig.status[i].s.vssc & kModeBits, 0);
+  }
+  // Node time running again (a tick per 10 ms of wall time): the ticks' own 1 Hz, keep_alive
+  // adds none.
+  const size_t before = rig.status.size();
+  for (uint64_t k = 1; k <= 300; ++k) {
+    rig.tick(k * kPeriodUs);
+    rig.keep_alive(15000000 + k * kPeriodUs);
+  }
+  EXPECT_EQ(rig.status.size(), before + 3u);
 }
 
 TEST(FcNodeStatus, VendorCodeBits) {

@@ -19,6 +19,7 @@ class LoopbackRig {
  public:
   static constexpr uint64_t kNavPeriodUs = 10000;  // 100 Hz
   static constexpr int kPlantStepsPerNav = 10;    // 1 ms plant steps
+  static constexpr uint64_t kEscStatusPeriodUs = 100000;  // 10 Hz per ESC, as quv-plant
 
   explicit LoopbackRig(sim::ScenarioKind kind)
       : fc_port_(bus_.attach()),
@@ -42,11 +43,12 @@ class LoopbackRig {
     fc_.poll(0);
   }
 
-  /// One navigation period at t_us: the state goes out (at t = 0 it already has), the FC answers,
-  /// the plant applies the answer. Returns the ESC commands the plant applied (1 when all is well).
-  /// Call advance() after it to integrate the period.
+  /// One navigation period at t_us: the state goes out (at t = 0 it already has), with the ESC
+  /// Status every 100 ms, the FC answers, the plant applies the answer. Returns the ESC commands
+  /// the plant applied (1 when all is well). Call advance() after it to integrate the period.
   int exchange(uint64_t t_us) {
     if (t_us > 0) plant_node_.publish_nav(t_us);
+    if (t_us % kEscStatusPeriodUs == 0) plant_node_.publish_esc_status();
     fc_.poll(t_us);
     fc_.tick(t_us);
     return plant_node_.poll(t_us);

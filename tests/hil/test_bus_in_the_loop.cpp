@@ -17,6 +17,7 @@ using sim::ScenarioKind;
 struct BusRun {
   sim::RunResult run;
   fw::FcCounters fc;
+  uint8_t escs_seen = 0;  // the ESCs whose Status reached the FC's ESC checks
 };
 
 // Flies `kind` for duration_s over the loopback bus with a 100 Hz navigation state and 1 ms plant steps.
@@ -31,6 +32,7 @@ BusRun fly_over_bus(ScenarioKind kind, double duration_s) {
     rig.advance();
   }
   out.fc = rig.fc().controller().counters();
+  out.escs_seen = rig.fc().controller().escs().seen_mask();
   return out;
 }
 
@@ -60,10 +62,23 @@ TEST(BusInTheLoop, HelixOverTheBusTracksLikeTheInProcessRun) {
               worst[0], worst[1], worst[2], worst_after_100s[0], worst_after_100s[1], worst_after_100s[2]);
   EXPECT_EQ(bus.fc.total_rejected(), 0u);
   EXPECT_EQ(bus.fc.failsafe_entries, 0u);
+  // The plant's ESCs, with their lag, always agree with the commands (no false ESC failsafe).
+  EXPECT_EQ(bus.escs_seen, 0xF);
+  EXPECT_EQ(bus.fc.esc_failsafe_entries, 0u);
   // float app and float32 bus against the double in-process run (hil.helix_lockstep's tolerances).
   for (int i = 0; i < 3; ++i) {
     EXPECT_LT(worst[i], 0.05) << i;
     EXPECT_LT(worst_after_100s[i], 0.001) << i;
+  }
+}
+
+// The ESC checks judge the plant's ESCs, lag and all, in every scenario of the paper and never
+// stop a good flight: the aggressive curve's fast thrust changes are the hardest case.
+TEST(BusInTheLoop, NoFalseEscFailsafeInThePapersScenarios) {
+  for (ScenarioKind kind : {ScenarioKind::Aggressive, ScenarioKind::Depth}) {
+    const BusRun bus = fly_over_bus(kind, 200.0);
+    EXPECT_EQ(bus.escs_seen, 0xF) << sim::scenario_name(kind);
+    EXPECT_EQ(bus.fc.failsafe_entries, 0u) << sim::scenario_name(kind);
   }
 }
 

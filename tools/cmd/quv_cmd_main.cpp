@@ -3,8 +3,10 @@
 // confirms an arm or disarm by the mode the flight controller reports in its NodeStatus,
 // never by assuming the command was taken.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,7 +27,8 @@ namespace {
 
 constexpr uint8_t kPrioCommand = 6;
 constexpr uint8_t kPrioSetpoint = 10;
-const char* const kModeNames[] = {"disarmed", "hold", "track-setpoint", "track-builtin", "failsafe-nav"};
+constexpr uint8_t kPrioNodeStatus = 31;
+const char* const kModeNames[] = {"disarmed", "hold", "track-setpoint", "track-builtin", "failsafe-nav", "failsafe-esc"};
 
 int fail(int code, const std::string& msg) {
   std::fprintf(stderr, "quv-cmd: error: %s\n", msg.c_str());
@@ -45,9 +48,12 @@ class Link {
     node_.subscribe<NodeStatus>();
   }
   template <class T> bool send(const T& msg, uint8_t prio) { return node_.publish(msg, prio); }
-  // Reads what arrived within wait_ms; returns the latest flight-controller status.
+  // Reads what arrived within wait_ms; returns the latest flight-controller status. Every call
+  // keeps this node's NodeStatus going.
   const FcStatus& pump(int wait_ms) {
+    heartbeat();
     hal::wait_readable(can_.native_handle(), wait_ms);
+    heartbeat();
     RxTransfer t;
     while (node_.next_transfer(clock_.now_us(), t)) {
       NodeStatus s;
@@ -59,16 +65,37 @@ class Link {
     return status_;
   }
   uint64_t now_us() const { return clock_.now_us(); }
+  // Sleeps until the wall clock reads t_us, still reading the bus and beating.
+  void wait_until(uint64_t t_us) {
+    for (uint64_t now = now_us(); now < t_us && !hal::stop_requested(); now = now_us()) pump(int(std::min<uint64_t>((t_us - now) / 1000 + 1, 50)));
+  }
 
  private:
+  // A DroneCAN node sends NodeStatus at least once a second (tools call it offline after 3 s):
+  // from the start, while this tool runs, on the wall clock.
+  void heartbeat() {
+    const uint64_t now = now_us();
+    if (beats_ > 0 && now - last_beat_us_ < 1'000'000) return;
+    NodeStatus s;
+    s.uptime_sec = static_cast<uint32_t>((now - start_us_) / 1'000'000);
+    s.health = NodeStatus::kHealthOk;
+    s.mode = NodeStatus::kModeOperational;
+    node_.publish(s, kPrioNodeStatus);
+    last_beat_us_ = now;
+    ++beats_;
+  }
+
   hal::HostCanPort& can_;
   hal::DronecanNode node_;
   uint8_t fc_node_;
   hal::MonotonicClock clock_;
   FcStatus status_;
+  const uint64_t start_us_ = clock_.now_us();
+  uint64_t last_beat_us_ = 0;
+  uint64_t beats_ = 0;
 };
 
-const char* mode_name(int m) { return m >= 0 && m <= 4 ? kModeNames[m] : "?"; }
+const char* mode_name(int m) { return m >= 0 && m < int(std::size(kModeNames)) ? kModeNames[m] : "?"; }
 
 // Commands sent before the flight controller is on the bus would be lost: wait for its first
 // NodeStatus.
@@ -215,7 +242,7 @@ int main(int argc, char** argv) {
   // setpoints: in real time, at t0 + row time.
   const uint64_t t0 = link.now_us();
   for (const auto& r : rows) {
-    hal::sleep_until_us(t0 + uint64_t((r[0] - rows.front()[0]) * 1e6));
+    link.wait_until(t0 + uint64_t((r[0] - rows.front()[0]) * 1e6));
     TrajectorySetpoint m;
     m.timestamp_usec = link.now_us();
     for (int i = 0; i < 3; ++i) {

@@ -1,5 +1,7 @@
 #include "quv/fw/boot_report.hpp"
 
+#include "quv/fw/text_line.hpp"
+
 namespace quv::fw {
 
 const char* reset_cause_name(ResetCause c) {
@@ -14,49 +16,8 @@ const char* reset_cause_name(ResetCause c) {
   return "?";
 }
 
-namespace {
-
-// Appends to a NUL-terminated line in a fixed buffer, silently stopping at its end.
-class Line {
- public:
-  Line(char* out, size_t capacity) : out_(out), cap_(capacity) {
-    if (cap_ > 0) out_[0] = '\0';
-  }
-  Line& text(const char* s) {
-    while (*s != '\0') put(*s++);
-    return *this;
-  }
-  Line& dec(uint32_t v) {
-    char d[10];
-    int n = 0;
-    do {
-      d[n++] = static_cast<char>('0' + v % 10);
-      v /= 10;
-    } while (v != 0);
-    while (n > 0) put(d[--n]);
-    return *this;
-  }
-  Line& hex(uint32_t v) {
-    text("0x");
-    for (int shift = 28; shift >= 0; shift -= 4) put("0123456789abcdef"[(v >> shift) & 0xFu]);
-    return *this;
-  }
-  size_t length() const { return len_; }
-
- private:
-  void put(char c) {
-    if (len_ + 1 >= cap_) return;
-    out_[len_++] = c;
-    out_[len_] = '\0';
-  }
-  char* out_;
-  size_t cap_, len_ = 0;
-};
-
-}  // namespace
-
 size_t describe(const BootReport& r, char* out, size_t capacity) {
-  Line line(out, capacity);
+  TextLine line(out, capacity);
   line.text("reset: ").text(reset_cause_name(r.cause));
   if (r.cause == ResetCause::kFault) {
     line.text(" ").text(r.fault.reason);

@@ -4,6 +4,7 @@
 #include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/log_message.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
+#include "quv/fw/text_line.hpp"
 
 namespace quv::fw {
 
@@ -71,6 +72,7 @@ int FcNode::poll(uint64_t now_us) {
           } else {
             esc_rpm_[m.esc_index] = m.rpm;
             ++counters_.esc_status_received;
+            fc_.on_esc_status(m, now_us);
           }
         }
         break;
@@ -96,6 +98,7 @@ StepOutput FcNode::tick(uint64_t now_us) {
     if (boot_.abnormal()) send_boot_log();
   }
   const StepOutput out = fc_.step(now_us);
+  last_tick_us_ = now_us;
   // Every period, armed or not: zero while disarmed, so the ESCs see a live, stopped command.
   esc_command_.count = 4;
   for (int i = 0; i < 4; ++i) esc_command_.cmd[i] = out.raw[i];
@@ -106,6 +109,7 @@ StepOutput FcNode::tick(uint64_t now_us) {
   // whichever comes first: in lockstep before the start, time stands still, and a node that joins
   // the bus then must still hear us.
   const bool mode_changed = fc_.mode() != last_mode_;
+  if (mode_changed && fc_.mode() == FlightMode::FailsafeEsc) send_esc_failsafe_log();
   const bool new_rejections = fc_.counters().total_rejected() != rejected_at_status_;
   ++ticks_since_status_;
   if (mode_changed || !status_sent_ || now_us - last_status_us_ >= 1000000 ||
@@ -120,16 +124,56 @@ StepOutput FcNode::shutdown(uint64_t now_us) {
   return tick(now_us);
 }
 
-void FcNode::send_boot_log() {
+void FcNode::keep_alive(uint64_t wall_us) {
+  if (!alive_started_ || statuses_sent_ != statuses_at_alive_ || wall_us < alive_wall_us_) {
+    // A status sent since the last look (by tick or by us) restarts the second.
+    alive_started_ = true;
+    statuses_at_alive_ = statuses_sent_;
+    alive_wall_us_ = wall_us;
+    if (status_sent_) return;  // else: a node that has not ticked yet is on the bus; say so now
+  } else if (wall_us - alive_wall_us_ < 1000000) {
+    return;
+  } else {
+    // On the second's grid, so that the rate is 1 Hz however coarsely the loop looks; after a
+    // long pause (a stopped process), from now.
+    alive_wall_us_ = wall_us - alive_wall_us_ < 2000000 ? alive_wall_us_ + 1000000 : wall_us;
+  }
+  send_node_status(last_tick_us_, fc_.last_output());
+  statuses_at_alive_ = statuses_sent_;
+}
+
+// Which ESC and why, for the operator: NodeStatus only has room for the mode.
+void FcNode::send_esc_failsafe_log() {
+  const EscFault& f = fc_.last_esc_fault();
+  char text[LogMessage::kMaxTextLen + 1];
+  TextLine line(text, sizeof text);
+  line.text("failsafe: ESC ").dec(f.esc).text(" (M").dec(f.esc + 1u).text(") ").text(esc_fault_name(f.kind));
+  switch (f.kind) {
+    case EscFaultKind::kSilent: line.text(" for ").dec(f.detail / 1000u).text(" ms"); break;
+    case EscFaultKind::kErrors: line.text(": ").dec(f.detail).text(" new within ").dec(cfg_.escs.error_window_us / 1000u).text(" ms"); break;
+    case EscFaultKind::kSpeed:
+      line.text(": ").dec(f.detail).text(" rpm from its command for over ").dec(cfg_.escs.speed_fault_us / 1000u).text(" ms");
+      break;
+    case EscFaultKind::kNone: break;
+  }
+  send_log(LogMessage::kError, text, line.length());
+}
+
+void FcNode::send_log(uint8_t level, const char* text, size_t len) {
   LogMessage m;
-  m.level = boot_.cause == ResetCause::kFault ? LogMessage::kError : LogMessage::kWarning;
+  m.level = level;
   const char source[] = "quv-fc";
   m.source_len = sizeof source - 1;
   for (uint8_t i = 0; i < m.source_len; ++i) m.source[i] = source[i];
-  char text[LogMessage::kMaxTextLen + 1];
-  m.text_len = static_cast<uint8_t>(describe(boot_, text, sizeof text));
+  m.text_len = static_cast<uint8_t>(len < LogMessage::kMaxTextLen ? len : LogMessage::kMaxTextLen);
   for (uint8_t i = 0; i < m.text_len; ++i) m.text[i] = text[i];
   node_.publish(m, kPrioLogMessage);
+}
+
+void FcNode::send_boot_log() {
+  char text[LogMessage::kMaxTextLen + 1];
+  const size_t len = describe(boot_, text, sizeof text);
+  send_log(boot_.cause == ResetCause::kFault ? LogMessage::kError : LogMessage::kWarning, text, len);
 }
 
 bool step_on_navigation(FcNode& node, uint64_t& now_us) {
@@ -142,7 +186,7 @@ bool step_on_navigation(FcNode& node, uint64_t& now_us) {
 void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
   NodeStatus s;
   s.uptime_sec = static_cast<uint32_t>((now_us - boot_us_) / 1000000);
-  const bool failsafe = fc_.mode() == FlightMode::FailsafeNav;
+  const bool failsafe = fc_.mode() == FlightMode::FailsafeNav || fc_.mode() == FlightMode::FailsafeEsc;
   const bool warning = fc_.holding_last_setpoint() || (last.controller_ran && (last.control_flags & kCtrlRejected)) ||
                        boot_.abnormal();
   s.health = failsafe ? NodeStatus::kHealthError : (warning ? NodeStatus::kHealthWarning : NodeStatus::kHealthOk);
@@ -151,6 +195,7 @@ void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
   node_.publish(s, kPrioNodeStatus);
   last_status_us_ = now_us;
   status_sent_ = true;
+  ++statuses_sent_;
   ticks_since_status_ = 0;
   rejected_at_status_ = fc_.counters().total_rejected();
 }

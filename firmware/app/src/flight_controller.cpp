@@ -13,6 +13,7 @@ const char* flight_mode_name(FlightMode m) {
     case FlightMode::TrackSetpoint: return "track-setpoint";
     case FlightMode::TrackBuiltin: return "track-builtin";
     case FlightMode::FailsafeNav: return "failsafe-nav";
+    case FlightMode::FailsafeEsc: return "failsafe-esc";
   }
   return "?";
 }
@@ -33,6 +34,7 @@ const char* rejection_name(Rejection r) {
     case Rejection::kCommandInvalid: return "command_invalid";
     case Rejection::kArmWithoutFreshNav: return "arm_without_fresh_nav";
     case Rejection::kArmWithoutTrajectory: return "arm_without_trajectory";
+    case Rejection::kArmWithSilentEsc: return "arm_with_silent_esc";
     case Rejection::kCount: break;
   }
   return "?";
@@ -55,7 +57,12 @@ float norm3(const float v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2
 bool is_armed(FlightMode m) { return m == FlightMode::Hold || m == FlightMode::TrackSetpoint || m == FlightMode::TrackBuiltin; }
 }  // namespace
 
-FlightController::FlightController(const FcConfig& cfg) : cfg_(cfg), law_(cfg.controller, cfg.gains) {}
+FlightController::FlightController(const FcConfig& cfg)
+    : cfg_(cfg), law_(cfg.controller, cfg.gains), escs_(cfg.escs, cfg.thrusters) {}
+
+void FlightController::on_esc_status(const dronecan::EscStatus& m, uint64_t now_us) {
+  escs_.on_status(m, last_output_.raw, now_us);  // against what was sent last
+}
 
 Rejection FlightController::reject(Rejection r) {
   ++counters_.rejected[static_cast<int>(r)];
@@ -156,6 +163,7 @@ Rejection FlightController::on_arm_command(uint8_t source, const dronecan::ArmCo
   }
   if (!nav_fresh(now_us)) return reject(Rejection::kArmWithoutFreshNav);
   if (m.mode == dronecan::ArmCommand::kModeTrackBuiltin && !have_builtin_) return reject(Rejection::kArmWithoutTrajectory);
+  if (escs_.silent(now_us)) return reject(Rejection::kArmWithSilentEsc);
   arm(static_cast<FlightMode>(m.mode), now_us);
   ++counters_.commands_accepted;
   return Rejection::kNone;
@@ -166,10 +174,12 @@ void FlightController::disarm() {
   mode_ = FlightMode::Disarmed;
 }
 
-void FlightController::arm(FlightMode mode, uint64_t) {
+void FlightController::arm(FlightMode mode, uint64_t now_us) {
   if (!is_armed(mode_)) {
-    // From disarmed or failsafe: a fresh law (no integral or filter state from before).
+    // From disarmed or failsafe: a fresh law (no integral or filter state from before), and the
+    // ESCs judged from now on.
     law_.reset();
+    escs_.restart(now_us);
     stepped_ = false;
     hold_ = hold_point(nav_.xi, nav_.eta, nav_.zeta);
   }
@@ -206,6 +216,17 @@ StepOutput FlightController::step(uint64_t now_us) {
     mode_ = FlightMode::FailsafeNav;
     ++counters_.failsafe_entries;
     forget_plan();
+  }
+  if (is_armed(mode_)) {
+    if (const EscFault f = escs_.check(now_us)) {
+      // Stop, not fly on three: the allocation needs all four to cancel the yaw moment, which the
+      // law does not control; the vehicle is close to neutral and drifts.
+      mode_ = FlightMode::FailsafeEsc;
+      last_esc_fault_ = f;
+      ++counters_.failsafe_entries;
+      ++counters_.esc_failsafe_entries;
+      forget_plan();
+    }
   }
   if (!is_armed(mode_)) {
     stepped_ = false;

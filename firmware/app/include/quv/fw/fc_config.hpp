@@ -31,11 +31,22 @@ struct SetpointEnvelope {
   Scalar max_accel_m_s2 = 2.0f;         // |acceleration|
 };
 
+/// When an ESC is lost or failing (esc_monitor.hpp): any of these while armed stops the thrusters.
+/// A zero time turns its check off.
+struct EscLimits {
+  uint32_t status_timeout_us = 500000;  // silent this long after having reported (5 of its 10 Hz reports)
+  uint32_t max_new_errors = 10;         // error_count rising by more than this ...
+  uint32_t error_window_us = 1000000;   // ... within this
+  Scalar speed_tolerance = 0.25f;       // |reported − commanded speed| above this fraction of omega_max ...
+  uint32_t speed_fault_us = 500000;     // ... for longer than this (the motor lag settles in 0.2 s)
+};
+
 struct FcConfig {
   BusNodes nodes;
   uint32_t loop_period_us = 10000;        // the control period (100 Hz): the timer's, exact in µs
   uint32_t nav_timeout_us = 100000;       // nav older than this is stale: thrusters stop (failsafe)
   uint32_t setpoint_timeout_us = 500000;  // no setpoint for this long: hold the last one
+  EscLimits escs;
   SetpointEnvelope envelope;
   ControllerConfig<Scalar> controller;
   NitsmcGains<Scalar> gains;

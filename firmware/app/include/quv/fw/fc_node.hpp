@@ -2,6 +2,7 @@
 // The flight controller on the bus: decodes what arrives, hands it to FlightController, and puts
 // its ESC commands and its status on the bus. Target-independent: the host process and the MCU
 // image each give it a CanPort and call poll() and tick().
+#include <cstddef>
 #include <cstdint>
 
 #include "quv/dronecan/messages/esc_raw_command.hpp"
@@ -46,6 +47,11 @@ class FcNode {
   /// The program is stopping (exit, SIGINT, SIGTERM, an error): disarm and run one period at once,
   /// so the ESCs get a zero RawCommand now (not at their timeout) and the NodeStatus says disarmed.
   StepOutput shutdown(uint64_t now_us);
+  /// Between the periods of a loop whose node time can stand still (lockstep, where node time is
+  /// the plant's), on a clock that runs (the host's monotonic clock): a NodeStatus whenever a
+  /// second of that clock has passed without one. DroneCAN tools call a node offline after 3 s
+  /// of their own time, and a plant that waits, or is paused, stops node time.
+  void keep_alive(uint64_t wall_us);
 
   /// Why the board started (before the first tick). An abnormal start (a fault or watchdog reset,
   /// a degraded clock) is told in a LogMessage at the first tick and keeps NodeStatus health at
@@ -64,6 +70,8 @@ class FcNode {
  private:
   void send_node_status(uint64_t now_us, const StepOutput& last);
   void send_boot_log();
+  void send_esc_failsafe_log();
+  void send_log(uint8_t level, const char* text, size_t len);
 
   FcConfig cfg_;
   hal::DronecanNode node_;
@@ -83,6 +91,11 @@ class FcNode {
   uint32_t rejected_at_status_ = 0;
   FlightMode last_mode_ = FlightMode::Disarmed;
   uint64_t last_nav_stamp_us_ = 0;
+  uint64_t last_tick_us_ = 0;
+  uint32_t statuses_sent_ = 0;
+  uint32_t statuses_at_alive_ = 0;  // statuses_sent_ when keep_alive last looked ...
+  uint64_t alive_wall_us_ = 0;      // ... and the time it did, on its clock
+  bool alive_started_ = false;
 };
 
 /// One round of the lockstep schedule, where the plant's time is the node's (host-in-the-loop,

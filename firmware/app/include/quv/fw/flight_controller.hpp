@@ -8,10 +8,12 @@
 #include "quv/control/allocation.hpp"
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
+#include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
+#include "quv/fw/esc_monitor.hpp"
 #include "quv/fw/fc_config.hpp"
 #include "quv/fw/reference_source.hpp"
 
@@ -23,6 +25,7 @@ enum class FlightMode : uint8_t {
   TrackSetpoint = 2,  // track quv.TrajectorySetpoint (hold the last one when they stop)
   TrackBuiltin = 3,   // track the started built-in trajectory
   FailsafeNav = 4,    // armed, but the navigation state went stale: thrusters stopped until re-armed
+  FailsafeEsc = 5,    // armed, but an ESC went silent, counts errors or misses its speed: stopped until re-armed
 };
 const char* flight_mode_name(FlightMode m);
 
@@ -42,6 +45,7 @@ enum class Rejection : uint8_t {
   kCommandInvalid,         // unknown mode or trajectory kind, bad scale
   kArmWithoutFreshNav,
   kArmWithoutTrajectory,
+  kArmWithSilentEsc,       // an ESC that has reported is silent now (esc_monitor.hpp)
   kCount,
 };
 inline constexpr int kRejectionCount = static_cast<int>(Rejection::kCount);
@@ -55,7 +59,8 @@ struct FcCounters {
   uint32_t control_steps = 0;
   uint32_t controller_rejected_steps = 0;  // the law refused a step (flagged): zero output
   uint32_t allocation_saturated_steps = 0;
-  uint32_t failsafe_entries = 0;
+  uint32_t failsafe_entries = 0;      // of either kind
+  uint32_t esc_failsafe_entries = 0;  // of them, for an ESC
   uint32_t nav_time_resets = 0;  // the navigation clock went back by more than 1 s: taken as a restart
   uint32_t setpoint_hold_entries = 0;
   uint32_t count(Rejection r) const { return rejected[static_cast<int>(r)]; }
@@ -80,6 +85,8 @@ class FlightController {
   Rejection on_setpoint(uint8_t source, const dronecan::TrajectorySetpoint& msg, uint64_t now_us);
   Rejection on_trajectory_command(uint8_t source, const dronecan::TrajectoryCommand& msg, uint64_t now_us);
   Rejection on_arm_command(uint8_t source, const dronecan::ArmCommand& msg, uint64_t now_us);
+  /// A report of ESC msg.esc_index, already checked to come from the ESC node with an index < 4.
+  void on_esc_status(const dronecan::EscStatus& msg, uint64_t now_us);
 
   /// The flight controller's own disarm (its program stopping), as a disarm command would.
   void disarm();
@@ -88,10 +95,15 @@ class FlightController {
   StepOutput step(uint64_t now_us);
 
   FlightMode mode() const { return mode_; }
+  /// What the last step() returned (all zero before the first).
+  const StepOutput& last_output() const { return last_output_; }
   bool nav_fresh(uint64_t now_us) const;
   bool setpoint_fresh(uint64_t now_us) const;
   bool holding_last_setpoint() const { return mode_ == FlightMode::TrackSetpoint && holding_setpoint_; }
   const FcCounters& counters() const { return counters_; }
+  const EscMonitor& escs() const { return escs_; }
+  /// What put it in FailsafeEsc the last time (kind kNone before that).
+  const EscFault& last_esc_fault() const { return last_esc_fault_; }
   const FcConfig& config() const { return cfg_; }
 
  private:
@@ -110,6 +122,8 @@ class FlightController {
   Law law_;
   FlightMode mode_ = FlightMode::Disarmed;
   FcCounters counters_{};
+  EscMonitor escs_;
+  EscFault last_esc_fault_{};
 
   bool have_nav_ = false;
   uint64_t nav_rx_us_ = 0, nav_stamp_us_ = 0;

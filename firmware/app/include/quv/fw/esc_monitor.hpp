@@ -1,0 +1,67 @@
+#pragma once
+// Whether the four ESCs can be trusted, judged from their uavcan.equipment.esc.Status reports
+// against the commands the flight controller sent (PX4's ESC checks, ArduSub's thruster failsafe):
+//   * silent:  an ESC that has reported since boot sends nothing for status_timeout_us;
+//   * errors:  its error_count rises by more than max_new_errors within error_window_us;
+//   * speed:   its reported speed stays further than speed_tolerance * omega_max from the speed
+//              commanded for longer than speed_fault_us (a stuck, blocked or lost propeller).
+// An ESC that has never reported is not judged silent: it is "not seen", shown apart, since a
+// bus without ESC Status (an ESC that does not send it) would otherwise never arm.
+#include <cstdint>
+
+#include "quv/control/thruster_params.hpp"
+#include "quv/dronecan/messages/esc_status.hpp"
+#include "quv/fw/fc_config.hpp"
+
+namespace quv::fw {
+
+enum class EscFaultKind : uint8_t { kNone, kSilent, kErrors, kSpeed };
+const char* esc_fault_name(EscFaultKind k);
+
+struct EscFault {
+  EscFaultKind kind = EscFaultKind::kNone;
+  uint8_t esc = 0;      // index 0..3 (M1..M4) of the first faulty ESC
+  uint32_t detail = 0;  // silent: µs since its last report; errors: new errors in the window;
+                        // speed: |reported − commanded| in rpm
+  explicit operator bool() const { return kind != EscFaultKind::kNone; }
+};
+
+class EscMonitor {
+ public:
+  static constexpr int kEscs = 4;
+
+  EscMonitor(const EscLimits& limits, const ThrusterParams<Scalar>& thrusters);
+
+  /// A report of ESC m.esc_index (the caller has checked its sender and that the index is < 4),
+  /// compared with the RawCommand last sent to it.
+  void on_status(const dronecan::EscStatus& m, const int16_t (&commanded_raw)[kEscs], uint64_t now_us);
+
+  /// The first fault at now_us, or none. Speed and error faults count from the last restart().
+  EscFault check(uint64_t now_us) const;
+  /// Only the silent check: what arming must not ignore.
+  EscFault silent(uint64_t now_us) const;
+  /// At arming: speed deviations and error counts start afresh (a disarmed ESC is commanded zero
+  /// and may still be spinning down).
+  void restart(uint64_t now_us);
+
+  /// Bit i set: ESC i has reported since boot.
+  uint8_t seen_mask() const;
+
+ private:
+  struct Esc {
+    bool seen = false;
+    uint64_t last_us = 0;
+    uint32_t errors = 0;               // the last reported count
+    uint32_t window_errors = 0;        // the count at the window's start
+    uint64_t window_start_us = 0;
+    bool window_open = false;
+    bool deviating = false;            // the last report was beyond the speed tolerance
+    uint64_t deviating_since_us = 0;
+    uint32_t deviation_rpm = 0;
+  };
+  EscLimits limits_;
+  ThrusterParams<Scalar> thrusters_;
+  Esc esc_[kEscs];
+};
+
+}  // namespace quv::fw

@@ -1,0 +1,90 @@
+#include "quv/fw/esc_monitor.hpp"
+
+#include "quv/control/allocation.hpp"
+
+namespace quv::fw {
+
+const char* esc_fault_name(EscFaultKind k) {
+  switch (k) {
+    case EscFaultKind::kNone: return "none";
+    case EscFaultKind::kSilent: return "silent";
+    case EscFaultKind::kErrors: return "errors";
+    case EscFaultKind::kSpeed: return "speed";
+  }
+  return "?";
+}
+
+namespace {
+constexpr Scalar kRadPerSecPerRpm = Scalar(2.0 * 3.14159265358979323846 / 60.0);
+Scalar magnitude(Scalar x) { return x < Scalar(0) ? -x : x; }
+}  // namespace
+
+EscMonitor::EscMonitor(const EscLimits& limits, const ThrusterParams<Scalar>& thrusters)
+    : limits_(limits), thrusters_(thrusters) {}
+
+void EscMonitor::on_status(const dronecan::EscStatus& m, const int16_t (&commanded_raw)[kEscs], uint64_t now_us) {
+  Esc& e = esc_[m.esc_index];
+  e.seen = true;
+  e.last_us = now_us;
+  // Errors: counted within windows of error_window_us. A count that goes down is an ESC that
+  // restarted: its count starts again from there.
+  if (!e.window_open || m.error_count < e.window_errors || now_us < e.window_start_us ||
+      now_us - e.window_start_us > limits_.error_window_us) {
+    e.window_errors = m.error_count < e.errors || !e.window_open ? m.error_count : e.errors;
+    e.window_start_us = now_us;
+    e.window_open = true;
+  }
+  e.errors = m.error_count;
+  // Speed against the command: both signed, in rad/s.
+  const Scalar reported = static_cast<Scalar>(m.rpm) * kRadPerSecPerRpm;
+  const Scalar commanded = raw_to_omega(thrusters_, commanded_raw[m.esc_index]);
+  const Scalar deviation = magnitude(reported - commanded);
+  if (deviation > limits_.speed_tolerance * thrusters_.omega_max) {
+    if (!e.deviating) e.deviating_since_us = now_us;
+    e.deviating = true;
+    e.deviation_rpm = static_cast<uint32_t>(deviation / kRadPerSecPerRpm);
+  } else {
+    e.deviating = false;
+  }
+}
+
+EscFault EscMonitor::silent(uint64_t now_us) const {
+  if (limits_.status_timeout_us == 0) return {};
+  for (uint8_t i = 0; i < kEscs; ++i) {
+    const Esc& e = esc_[i];
+    if (e.seen && now_us > e.last_us && now_us - e.last_us > limits_.status_timeout_us)
+      return {EscFaultKind::kSilent, i, static_cast<uint32_t>(now_us - e.last_us)};
+  }
+  return {};
+}
+
+EscFault EscMonitor::check(uint64_t now_us) const {
+  if (const EscFault f = silent(now_us)) return f;
+  for (uint8_t i = 0; i < kEscs; ++i) {
+    const Esc& e = esc_[i];
+    if (limits_.error_window_us != 0 && e.window_open && e.errors - e.window_errors > limits_.max_new_errors)
+      return {EscFaultKind::kErrors, i, e.errors - e.window_errors};
+    if (limits_.speed_fault_us != 0 && e.deviating && now_us > e.deviating_since_us &&
+        now_us - e.deviating_since_us > limits_.speed_fault_us)
+      return {EscFaultKind::kSpeed, i, e.deviation_rpm};
+  }
+  return {};
+}
+
+void EscMonitor::restart(uint64_t now_us) {
+  for (Esc& e : esc_) {
+    e.window_errors = e.errors;
+    e.window_start_us = now_us;
+    e.window_open = e.seen;
+    e.deviating = false;
+  }
+}
+
+uint8_t EscMonitor::seen_mask() const {
+  uint8_t m = 0;
+  for (int i = 0; i < kEscs; ++i)
+    if (esc_[i].seen) m = static_cast<uint8_t>(m | (1u << i));
+  return m;
+}
+
+}  // namespace quv::fw

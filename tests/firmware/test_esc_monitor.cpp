@@ -1,0 +1,153 @@
+// EscMonitor against its rules written out by hand (esc_monitor.hpp): when an ESC counts as silent,
+// as failing with errors, or as missing its commanded speed, and what restart() forgets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quv/fw/esc_monitor.hpp"
+
+namespace quv::fw {
+namespace {
+
+constexpr uint64_t kMs = 1000;
+
+struct MonitorRig {
+  FcConfig cfg = default_fc_config();
+  EscMonitor monitor{cfg.escs, cfg.thrusters};
+  int16_t raw[4] = {0, 0, 0, 0};
+
+  // The rpm of a speed commanded by `r` RawCommand steps: r / 8191 * omega_max in rad/s.
+  int32_t rpm_of_raw(int r) const {
+    return int32_t(std::lround(double(r) / cfg.thrusters.raw_max * cfg.thrusters.omega_max * 60.0 / (2.0 * M_PI)));
+  }
+  void report(uint8_t esc, uint64_t t, int32_t rpm, uint32_t errors = 0) {
+    dronecan::EscStatus m;
+    m.esc_index = esc;
+    m.rpm = rpm;
+    m.error_count = errors;
+    monitor.on_status(m, raw, t);
+  }
+  // All four at the speed they are commanded, as a healthy set reports.
+  void report_all(uint64_t t, uint32_t errors = 0) {
+    for (uint8_t i = 0; i < 4; ++i) report(i, t, rpm_of_raw(raw[i]), errors);
+  }
+};
+
+TEST(EscMonitor, SilentOnlyAfterHavingReportedAndOnlyPastTheTimeout) {
+  MonitorRig r;
+  EXPECT_FALSE(r.monitor.check(10'000 * kMs)) << "never reported: not seen, not silent";
+  EXPECT_EQ(r.monitor.seen_mask(), 0);
+  r.report_all(0);
+  EXPECT_EQ(r.monitor.seen_mask(), 0xF);
+  for (uint64_t t = 100 * kMs; t <= 1000 * kMs; t += 100 * kMs) r.report_all(t);  // 10 Hz
+  for (uint8_t i = 0; i < 3; ++i) r.report(i, 1100 * kMs, 0);                    // ESC 3 stops at 1.0 s
+  EXPECT_FALSE(r.monitor.check(1000 * kMs + r.cfg.escs.status_timeout_us));      // exactly the timeout
+  const EscFault f = r.monitor.check(1000 * kMs + r.cfg.escs.status_timeout_us + 1);
+  EXPECT_EQ(f.kind, EscFaultKind::kSilent);
+  EXPECT_EQ(f.esc, 3);
+  EXPECT_EQ(f.detail, r.cfg.escs.status_timeout_us + 1);
+  EXPECT_EQ(r.monitor.silent(1000 * kMs + r.cfg.escs.status_timeout_us + 1).kind, EscFaultKind::kSilent);
+  r.report_all(1600 * kMs);  // ESC 3 back
+  EXPECT_FALSE(r.monitor.silent(1601 * kMs));
+}
+
+TEST(EscMonitor, ErrorsRisingPastTheLimitWithinTheWindow) {
+  MonitorRig r;
+  const uint32_t limit = r.cfg.escs.max_new_errors;
+  r.report_all(0, 1000);  // errors before the first report do not count
+  EXPECT_FALSE(r.monitor.check(1 * kMs));
+  r.report(2, 100 * kMs, 0, 1000 + limit);  // exactly the limit: allowed
+  EXPECT_FALSE(r.monitor.check(101 * kMs));
+  r.report(2, 200 * kMs, 0, 1000 + limit + 1);
+  const EscFault f = r.monitor.check(201 * kMs);
+  EXPECT_EQ(f.kind, EscFaultKind::kErrors);
+  EXPECT_EQ(f.esc, 2);
+  EXPECT_EQ(f.detail, limit + 1);
+  // Slowly rising counts never trip it: half the limit every 0.6 s, so no second holds more than it.
+  MonitorRig slow;
+  uint32_t errors = 0;
+  for (uint64_t t = 0; t <= 10'000 * kMs; t += 100 * kMs) {
+    if (t % (600 * kMs) == 0) errors += limit / 2;
+    slow.report_all(t, errors);
+    EXPECT_FALSE(slow.monitor.check(t + 1)) << t;
+  }
+  // An ESC that restarts counts from zero again.
+  slow.report(1, 10'100 * kMs, 0, 0);
+  slow.report(1, 10'200 * kMs, 0, 3);
+  EXPECT_FALSE(slow.monitor.check(10'201 * kMs));
+}
+
+TEST(EscMonitor, SpeedOffTheCommandForLongerThanTheFaultTime) {
+  MonitorRig r;
+  for (int16_t& v : r.raw) v = 6000;
+  const double omega_max = r.cfg.thrusters.omega_max, tol = r.cfg.escs.speed_tolerance;
+  const int32_t cmd_rpm = r.rpm_of_raw(6000);
+  const int32_t band_rpm = int32_t(tol * omega_max * 60.0 / (2.0 * M_PI));
+  // Within the band: fine for ever.
+  for (uint64_t t = 0; t <= 2000 * kMs; t += 100 * kMs) {
+    for (uint8_t i : {0, 2, 3}) r.report(i, t, cmd_rpm);
+    r.report(1, t, cmd_rpm - band_rpm + 5);
+    EXPECT_FALSE(r.monitor.check(t + 1));
+  }
+  // ESC 1 stuck at zero from 2.1 s: a fault once that has lasted longer than speed_fault_us.
+  uint64_t t = 2100 * kMs;
+  for (; t <= 2100 * kMs + r.cfg.escs.speed_fault_us; t += 100 * kMs) {
+    for (uint8_t i : {0, 2, 3}) r.report(i, t, cmd_rpm);
+    r.report(1, t, 0);
+    EXPECT_FALSE(r.monitor.check(t)) << t;
+  }
+  const EscFault f = r.monitor.check(2100 * kMs + r.cfg.escs.speed_fault_us + 1);
+  EXPECT_EQ(f.kind, EscFaultKind::kSpeed);
+  EXPECT_EQ(f.esc, 1);
+  EXPECT_NEAR(double(f.detail), double(cmd_rpm), 2.0);
+  // Back on its speed: the deviation is over.
+  r.report(1, t, cmd_rpm);
+  EXPECT_FALSE(r.monitor.check(t + 1));
+  // A spin-down that lasts less than the fault time (a lagging motor) is not a fault.
+  MonitorRig lag;
+  for (int16_t& v : lag.raw) v = 8191;
+  for (uint64_t k = 0; k < 10; ++k) {
+    const double t_s = 0.1 * double(k);
+    const double speed = omega_max * (1.0 - std::exp(-t_s / lag.cfg.thrusters.tau_m));  // from rest
+    for (uint8_t i = 0; i < 4; ++i) lag.report(i, k * 100 * kMs, int32_t(speed * 60.0 / (2.0 * M_PI)));
+    EXPECT_FALSE(lag.monitor.check(k * 100 * kMs + 1)) << t_s;
+  }
+}
+
+TEST(EscMonitor, RestartForgetsDeviationsAndErrorsButNotSilence) {
+  MonitorRig r;
+  for (int16_t& v : r.raw) v = 6000;
+  r.report_all(0, 0);
+  for (uint8_t i = 0; i < 4; ++i) r.report(i, 100 * kMs, 0, 50);  // all off speed, 50 errors
+  EXPECT_EQ(r.monitor.check(101 * kMs).kind, EscFaultKind::kErrors);
+  r.monitor.restart(200 * kMs);
+  EXPECT_FALSE(r.monitor.check(201 * kMs));
+  for (uint8_t i = 0; i < 4; ++i) r.report(i, 300 * kMs, 0, 50);  // still off speed, but only since 300 ms
+  for (uint8_t i = 0; i < 4; ++i) r.report(i, 700 * kMs, 0, 50);
+  EXPECT_FALSE(r.monitor.check(300 * kMs + r.cfg.escs.speed_fault_us));
+  EXPECT_EQ(r.monitor.check(300 * kMs + r.cfg.escs.speed_fault_us + 1).kind, EscFaultKind::kSpeed);
+  // Silence is the ESC's, not the flight's: restart does not hide it.
+  EXPECT_EQ(r.monitor.check(700 * kMs + r.cfg.escs.status_timeout_us + 1).kind, EscFaultKind::kSilent);
+}
+
+TEST(EscMonitor, ZeroTimesTurnChecksOff) {
+  FcConfig cfg = default_fc_config();
+  cfg.escs.status_timeout_us = cfg.escs.error_window_us = cfg.escs.speed_fault_us = 0;
+  EscMonitor m(cfg.escs, cfg.thrusters);
+  const int16_t raw[4] = {8000, 8000, 8000, 8000};
+  dronecan::EscStatus s;
+  s.error_count = 1000000;
+  m.on_status(s, raw, 0);
+  s.error_count = 0;
+  m.on_status(s, raw, 1);
+  s.error_count = 1000000;
+  m.on_status(s, raw, 2);
+  EXPECT_FALSE(m.check(3'600'000'000ull));
+  EXPECT_STREQ(esc_fault_name(EscFaultKind::kSilent), "silent");
+  EXPECT_STREQ(esc_fault_name(EscFaultKind::kErrors), "errors");
+  EXPECT_STREQ(esc_fault_name(EscFaultKind::kSpeed), "speed");
+  EXPECT_STREQ(esc_fault_name(EscFaultKind::kNone), "none");
+}
+
+}  // namespace
+}  // namespace quv::fw
