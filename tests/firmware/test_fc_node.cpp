@@ -196,6 +196,10 @@ TEST(FcNodeFailsafe, StaleNavigationGivesFailsafeOnTheBusUntilRearmed) {
   EXPECT_TRUE(live_before);
   EXPECT_EQ(rig.ctl().mode(), FlightMode::FailsafeNav);
   EXPECT_EQ(rig.ctl().counters().failsafe_entries, 1u);
+  ASSERT_EQ(rig.logs.size(), 1u) << "the reason, once";
+  EXPECT_EQ(rig.logs[0].t_us, first_stale);
+  EXPECT_EQ(rig.logs[0].level, dronecan::LogMessage::kError);
+  EXPECT_EQ(rig.logs[0].text, "failsafe: no navigation state for 110 ms");
   // The status of the failsafe goes out in the tick it happens, and every one after says so.
   bool seen = false;
   for (const StatusRecord& s : rig.status) {
@@ -425,6 +429,104 @@ TEST(FcNodeEscFailsafe, AFewErrorsASecondAreNoFault) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// 4c. Peers: the nodes the flight depends on, by their NodeStatus (offline after 3 s of silence)
+
+constexpr uint64_t kOfflineUs = 3000000;  // DroneCAN's OFFLINE_TIMEOUT_MS
+
+NodeStatus peer_status(uint32_t uptime) {
+  NodeStatus s;
+  s.uptime_sec = uptime;
+  return s;
+}
+
+// Armed hold from t = 0 with navigation from node 20 every period and NodeStatus from `beating`
+// nodes every second up to `last_beat_us`.
+void fly_with_beats(Rig& rig, const std::vector<uint8_t>& beating, uint64_t last_beat_us, uint64_t to_us) {
+  rig.nav(0, moving_nav(0, 1.0f));
+  rig.send(arm_msg(ArmCommand::kModeArmedHold), kCommander);
+  rig.poll(0);
+  for (uint64_t t = 0; t <= to_us; t += kPeriodUs) {
+    if (t % 1000000 == 0 && t <= last_beat_us)
+      for (uint8_t id : beating) rig.send(peer_status(uint32_t(t / 1000000)), id);
+    rig.nav_tick(t, moving_nav(t, 1.0f));
+  }
+}
+
+TEST(FcNodePeers, TheNavigationNodeGoingOfflineStopsTheThrusters) {
+  Rig rig;
+  fly_with_beats(rig, {kNavNode}, 2000000, 6000000);
+  // Its last NodeStatus at 2 s; silent for more than 3 s from the tick after 5 s. Its navigation
+  // states kept coming: a node that stopped its heartbeat is hung or restarting, not trusted.
+  const uint64_t first = 2000000 + kOfflineUs + kPeriodUs;
+  EXPECT_EQ(rig.ctl().mode(), FlightMode::FailsafeNav);
+  EXPECT_EQ(rig.ctl().last_failsafe().kind, fw::FailsafeKind::kNavNodeOffline);
+  for (const RawRecord& r : rig.raw) {
+    EXPECT_EQ(all_zero(r.raw), r.t_us >= first) << "t=" << r.t_us;
+  }
+  ASSERT_EQ(rig.logs.size(), 1u);
+  EXPECT_EQ(rig.logs[0].t_us, first);
+  EXPECT_EQ(rig.logs[0].text, "failsafe: navigation node 20 offline (no NodeStatus for 3010 ms)");
+  // Arming is refused until it is back.
+  rig.send(arm_msg(ArmCommand::kModeArmedHold), kCommander);
+  rig.nav_tick(6010000, moving_nav(6010000, 1.0f));
+  EXPECT_EQ(rig.ctl().counters().count(Rejection::kArmWithoutFreshNav), 1u);
+  rig.send(peer_status(6), kNavNode);
+  rig.send(arm_msg(ArmCommand::kModeArmedHold), kCommander);
+  rig.nav_tick(6020000, moving_nav(6020000, 1.0f));
+  EXPECT_EQ(rig.ctl().mode(), FlightMode::Hold);
+}
+
+TEST(FcNodePeers, TheEscNodeGoingOfflineStopsTheThrusters) {
+  // ESCs on their own node (21) that send no esc.Status: their NodeStatus is all there is.
+  fw::FcConfig cfg = fw::default_fc_config();
+  cfg.nodes.escs = 21;
+  Rig rig(cfg);
+  fly_with_beats(rig, {kNavNode, 21}, 1000000, 5000000);
+  EXPECT_EQ(rig.ctl().mode(), FlightMode::FailsafeNav) << "node 20 stopped beating too: it is checked first";
+  // Only the ESC node stops.
+  Rig rig2(cfg);
+  rig2.nav(0, moving_nav(0, 1.0f));
+  rig2.send(arm_msg(ArmCommand::kModeArmedHold), kCommander);
+  rig2.poll(0);
+  for (uint64_t t = 0; t <= 5000000; t += kPeriodUs) {
+    if (t % 1000000 == 0) {
+      rig2.send(peer_status(uint32_t(t / 1000000)), kNavNode);
+      if (t <= 1000000) rig2.send(peer_status(uint32_t(t / 1000000)), 21);
+    }
+    rig2.nav_tick(t, moving_nav(t, 1.0f));
+  }
+  EXPECT_EQ(rig2.ctl().mode(), FlightMode::FailsafeEsc);
+  EXPECT_EQ(rig2.ctl().counters().esc_failsafe_entries, 1u);
+  ASSERT_EQ(rig2.logs.size(), 1u);
+  EXPECT_EQ(rig2.logs[0].t_us, 1000000 + kOfflineUs + kPeriodUs);
+  EXPECT_EQ(rig2.logs[0].text, "failsafe: ESC node 21 offline (no NodeStatus for 3010 ms)");
+}
+
+TEST(FcNodePeers, OtherNodesAndNodesNeverHeardFromDoNotMatter) {
+  Rig rig;
+  // A commander that beats and goes (quv-cmd exits after arming), a stranger that stops, and the
+  // navigation node that never sent a NodeStatus: the flight goes on.
+  fly_with_beats(rig, {kCommander, kStranger}, 1000000, 6000000);
+  EXPECT_EQ(rig.ctl().mode(), FlightMode::Hold);
+  EXPECT_TRUE(rig.logs.empty());
+  EXPECT_EQ(rig.ctl().peers().count(), 2);
+}
+
+TEST(FcNodePeers, ARestartShowsAsAnUptimeGoingBack) {
+  Rig rig;
+  rig.send(peer_status(500), kNavNode);
+  rig.poll(0);
+  rig.send(peer_status(501), kNavNode);
+  rig.poll(1000000);
+  rig.send(peer_status(0), kNavNode);
+  rig.poll(2000000);
+  EXPECT_EQ(rig.fc().counters().peer_restarts, 1u);
+  EXPECT_EQ(rig.fc().counters().peer_status_received, 3u);
+  ASSERT_NE(rig.ctl().peers().find(kNavNode), nullptr);
+  EXPECT_EQ(rig.ctl().peers().find(kNavNode)->restarts, 1u);
+}
+
+// ---------------------------------------------------------------------------------------------
 // 5. Setpoints over the bus
 
 TEST(FcNodeSetpoint, BadSetpointsCountedAndHoldShownInNodeStatus) {
@@ -491,6 +593,38 @@ TEST(FcNodeSetpoint, BadSetpointsCountedAndHoldShownInNodeStatus) {
 
 // Once disarmed, NodeStatus no longer says "holding the last setpoint", and its health is OK
 // again. (Up to b9cbd9a both stayed: bit 5 and WARNING while disarmed; fixed in f2f56e3.)
+// The second stage of the setpoint loss: 30 s into the hold, a LogMessage says the vehicle
+// surfaces; a new setpoint takes over again.
+TEST(FcNodeSetpoint, LostForLongTheVehicleSurfacesAndSaysSo) {
+  Rig rig;
+  rig.nav(0, nav_msg(0, 0, 0, -10));
+  rig.send(arm_msg(ArmCommand::kModeTrackSetpoint), kCommander);
+  rig.poll(0);
+  uint64_t t = 0;
+  for (; t <= 1000000; t += kPeriodUs) {
+    rig.send(setpoint_msg(0, 0, -10), kCommander);
+    rig.nav_tick(t, nav_msg(t, 0, 0, -10));
+  }
+  // The last setpoint at 1.0 s; held from 1.5 s; surfacing from the first tick after 31.5 s.
+  const uint64_t first = 1000000 + kSetpointTimeoutUs + 30000000 + kPeriodUs;
+  for (; t <= 33000000; t += kPeriodUs) {
+    rig.nav_tick(t, nav_msg(t, 0, 0, -10));
+    EXPECT_EQ(rig.ctl().surfacing(), t >= first) << "t=" << t;
+  }
+  ASSERT_EQ(rig.logs.size(), 1u);
+  EXPECT_EQ(rig.logs[0].t_us, first);
+  EXPECT_EQ(rig.logs[0].level, dronecan::LogMessage::kWarning);
+  EXPECT_EQ(rig.logs[0].text, "setpoints lost for 30 s: surfacing at 250 mm/s to 500 mm below the surface");
+  EXPECT_EQ(rig.status.back().s.health, NodeStatus::kHealthWarning);
+  EXPECT_EQ(rig.ctl().mode(), FlightMode::TrackSetpoint) << "no failsafe: still flying, under control";
+  // The operator is back.
+  rig.send(setpoint_msg(0, 0, -9), kCommander);
+  rig.nav_tick(t, nav_msg(t, 0, 0, -10));
+  EXPECT_FALSE(rig.ctl().surfacing());
+  EXPECT_FALSE(rig.ctl().holding_last_setpoint());
+  EXPECT_EQ(rig.ctl().counters().surfacing_entries, 1u);
+}
+
 TEST(FcNodeSetpoint, DisarmClearsTheHoldingBitAndTheWarning) {
   Rig rig;
   rig.nav(0, nav_msg(0));
@@ -820,6 +954,7 @@ TEST_F(FcNodeMalformed, EscStatusFromAnotherNodeOrBeyondIndexThree) {
 struct Model {
   fw::FcConfig cfg = fw::default_fc_config();
   bool have_nav = false, have_builtin = false;
+  bool attitude_rejected = false;  // since the last accepted state: names the failsafe (README)
   uint64_t nav_stamp = 0, nav_rx = 0;
   FlightMode mode = FlightMode::Disarmed;
   uint32_t rejected[fw::kRejectionCount] = {};
@@ -855,13 +990,16 @@ struct Model {
           if (i < 3 || i >= 5) plausible &= std::fabs(*nav_field(m, i)) <= (i < 3 ? 1.0e5f : 100.0f);
         if (src != kNavNode) rej(Rejection::kNavFromUnknownNode);
         else if (!finite) rej(Rejection::kNavNonFinite);
-        else if (!(std::fabs(m.phi) < 1.5f && std::fabs(m.theta) < 1.5f)) rej(Rejection::kNavAttitude);
-        else if (!plausible) rej(Rejection::kNavImplausible);
+        else if (!(std::fabs(m.phi) < 1.5f && std::fabs(m.theta) < 1.5f)) {
+          rej(Rejection::kNavAttitude);
+          attitude_rejected = true;
+        } else if (!plausible) rej(Rejection::kNavImplausible);
         // Up to 1 s older: reordered, rejected; more: the source restarted its clock, taken.
         else if (have_nav && m.timestamp_usec < nav_stamp && nav_stamp - m.timestamp_usec <= 1000000)
           rej(Rejection::kNavOutOfOrder);
         else {
           have_nav = true, nav_stamp = m.timestamp_usec, nav_rx = t;
+          attitude_rejected = false;
           ++nav_ok;
           for (int i = 0; i < 10; ++i) huge_nav_taken += std::fabs(*nav_field(m, i)) >= 1e20f ? 1 : 0;
         }
@@ -935,7 +1073,7 @@ struct Model {
   }
   void on_tick(uint64_t t) {
     if (is_armed_mode(mode) && !fresh(t)) {
-      mode = FlightMode::FailsafeNav;
+      mode = attitude_rejected ? FlightMode::FailsafeAttitude : FlightMode::FailsafeNav;
       ++failsafes;
       have_builtin = false;  // so does a failsafe
     }
@@ -969,11 +1107,13 @@ struct FuzzStats {
   uint32_t huge_nav_taken = 0, huge_scale_taken = 0;
 };
 
-// The ESC checks off: the fuzzer's random ESC reports would stop every flight, and the model below
-// has no ESC monitor. The ESC failsafe has its own tests (test_esc_monitor.cpp, FcNodeEscFailsafe).
+// The ESC and peer checks off: the fuzzer's random ESC reports and NodeStatus would stop every
+// flight, and the model below has neither monitor. They have their own tests (test_esc_monitor,
+// test_peer_monitor, FcNodeEscFailsafe, FcNodePeers).
 fw::FcConfig fuzz_config() {
   fw::FcConfig cfg = fw::default_fc_config();
   cfg.escs.status_timeout_us = cfg.escs.error_window_us = cfg.escs.speed_fault_us = 0;
+  cfg.peer_offline_timeout_us = 0;
   return cfg;
 }
 
@@ -1141,7 +1281,8 @@ FuzzStats run_fuzz(uint32_t seed, int ticks) {
       EXPECT_EQ(s.s.vssc & kModeBits, uint16_t(model.mode)) << "seed " << seed << " k " << k;
       EXPECT_EQ((s.s.vssc & kBitNavFresh) != 0, model.fresh(t));
       EXPECT_EQ(unsigned(s.s.vssc >> 8), model.total_rejected() & 0xFFu);
-      EXPECT_EQ(s.s.health == NodeStatus::kHealthError, model.mode == FlightMode::FailsafeNav);
+      EXPECT_EQ(s.s.health == NodeStatus::kHealthError,
+                model.mode == FlightMode::FailsafeNav || model.mode == FlightMode::FailsafeAttitude);
       EXPECT_EQ((s.s.vssc & kBitSaturated) != 0, (o.alloc_flags & 3u) != 0);
       if (status_seen > 0) {
         EXPECT_LE(s.t_us - last_status_t, 1000000u + 150000u);

@@ -311,9 +311,53 @@ TEST(FlightControllerNav, RejectedSamplesDoNotKeepTheNavigationFresh) {
     fc.step(t);
     const bool fresh_expected = t - last_good <= kNavTimeoutUs;
     EXPECT_EQ(fc.nav_fresh(t), fresh_expected) << "t=" << t;
-    EXPECT_EQ(fc.mode(), fresh_expected ? FlightMode::Hold : FlightMode::FailsafeNav) << "t=" << t;
+    // Among the rejected states some were beyond the attitude limit: that names the failsafe.
+    EXPECT_EQ(fc.mode(), fresh_expected ? FlightMode::Hold : FlightMode::FailsafeAttitude) << "t=" << t;
   }
   EXPECT_EQ(fc.counters().failsafe_entries, 1u);
+  EXPECT_EQ(fc.last_failsafe().kind, fw::FailsafeKind::kAttitude);
+  EXPECT_EQ(fc.last_failsafe().detail, 1550u) << "the worst |theta| rejected, in mrad";
+}
+
+// What the stale state's failsafe is called follows what was rejected since the last good one.
+TEST(FlightControllerNav, TheFailsafeSaysWhyNavigationWentStale) {
+  struct Case {
+    const char* what;
+    void (*spoil)(NavigationState&);
+    FlightMode mode;
+    fw::FailsafeKind kind;
+  };
+  const Case cases[] = {
+      {"nothing arrives", nullptr, FlightMode::FailsafeNav, fw::FailsafeKind::kNavStale},
+      {"NaN", [](NavigationState& m) { m.u = kNaN; }, FlightMode::FailsafeNav, fw::FailsafeKind::kNavImplausible},
+      {"implausible", [](NavigationState& m) { m.xi = 2e5f; }, FlightMode::FailsafeNav, fw::FailsafeKind::kNavImplausible},
+      {"flipped", [](NavigationState& m) { m.phi = -2.5f; }, FlightMode::FailsafeAttitude, fw::FailsafeKind::kAttitude},
+  };
+  for (const Case& c : cases) {
+    FlightController fc(cfg());
+    arm_at(fc, ArmCommand::kModeArmedHold, 0);
+    uint64_t t = 0;
+    for (; t <= 200000; t += kPeriodUs) {
+      good_nav(fc, moving_nav(t, 0.2f), t);
+      fc.step(t);
+    }
+    const uint64_t last_good = t - kPeriodUs;
+    for (; t <= last_good + kNavTimeoutUs + kPeriodUs; t += kPeriodUs) {
+      NavigationState m = moving_nav(t, 0.2f);
+      if (c.spoil) {
+        c.spoil(m);
+        EXPECT_NE(fc.on_nav(kNavNode, m, t), Rejection::kNone) << c.what;
+      }
+      fc.step(t);
+    }
+    EXPECT_EQ(fc.mode(), c.mode) << c.what;
+    EXPECT_EQ(fc.last_failsafe().kind, c.kind) << c.what;
+    if (c.kind == fw::FailsafeKind::kAttitude) {
+      EXPECT_EQ(fc.last_failsafe().detail, 2500u) << c.what;
+    } else {
+      EXPECT_EQ(fc.last_failsafe().detail, kNavTimeoutUs + kPeriodUs) << c.what << ": µs since the last good state";
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

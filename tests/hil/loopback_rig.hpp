@@ -21,14 +21,18 @@ class LoopbackRig {
   static constexpr int kPlantStepsPerNav = 10;    // 1 ms plant steps
   static constexpr uint64_t kEscStatusPeriodUs = 100000;  // 10 Hz per ESC, as quv-plant
 
-  explicit LoopbackRig(sim::ScenarioKind kind)
+  /// Started in `kind`'s initial state, armed into its built-in trajectory, or (with
+  /// kModeTrackSetpoint) into setpoint tracking with no setpoints sent.
+  explicit LoopbackRig(sim::ScenarioKind kind, uint8_t arm_mode = dronecan::ArmCommand::kModeTrackBuiltin)
+      : LoopbackRig(kind, arm_mode, sim::initial_state(kind)) {}
+  LoopbackRig(sim::ScenarioKind kind, uint8_t arm_mode, const NavState<double>& start_state)
       : fc_port_(bus_.attach()),
         plant_port_(bus_.attach()),
         cmd_port_(bus_.attach()),
         fc_(fc_port_, fw::default_fc_config()),
         plant_(params_.plant, true),
         vehicle_(plant_, sim::ActuatorKind::Thrusters, params_.actuator_limit, params_.thrusters,
-                 sim::initial_state(kind)),
+                 start_state),
         plant_node_(plant_port_, {20, 10}, vehicle_),
         cmd_(cmd_port_, 100) {
     // At t = 0: a navigation state, the trajectory, the arm command.
@@ -38,7 +42,7 @@ class LoopbackRig {
     cmd_.publish(start, 6);
     dronecan::ArmCommand arm;
     arm.target_node_id = 10;
-    arm.mode = dronecan::ArmCommand::kModeTrackBuiltin;
+    arm.mode = arm_mode;
     cmd_.publish(arm, 6);
     fc_.poll(0);
   }

@@ -3,7 +3,9 @@
 // SocketCAN, without processes or a kernel. Compared with the in-process simulation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "loopback_rig.hpp"
 #include "quv/sim/metrics.hpp"
@@ -80,6 +82,36 @@ TEST(BusInTheLoop, NoFalseEscFailsafeInThePapersScenarios) {
     EXPECT_EQ(bus.escs_seen, 0xF) << sim::scenario_name(kind);
     EXPECT_EQ(bus.fc.failsafe_entries, 0u) << sim::scenario_name(kind);
   }
+}
+
+// Armed into track-setpoint 10 m down and no setpoint ever comes (the operator's link is gone):
+// the position at arming is held for 30 s, then the vehicle rises at 0.25 m/s to 0.5 m below the
+// surface (ζ = 0) and holds there (fc_config.hpp, SetpointLoss; README failsafe table).
+TEST(BusInTheLoop, SetpointsLostForLongTheVehicleSurfaces) {
+  NavState<double> start{};
+  start.zeta = -10.0;
+  testing::LoopbackRig rig(ScenarioKind::Depth, dronecan::ArmCommand::kModeTrackSetpoint, start);
+  double zeta_at[4] = {0, 0, 0, 0};  // at 29 s, 50 s, 80 s, 120 s
+  const uint64_t marks[4] = {29'000'000, 50'000'000, 80'000'000, 120'000'000};
+  double highest = -1e9;
+  for (uint64_t t_us = 0; t_us <= marks[3]; t_us += testing::LoopbackRig::kNavPeriodUs) {
+    EXPECT_EQ(rig.exchange(t_us), 1);
+    for (int i = 0; i < 4; ++i)
+      if (t_us == marks[i]) zeta_at[i] = rig.vehicle().nav().zeta;
+    highest = std::max(highest, rig.vehicle().nav().zeta);
+    rig.advance();
+  }
+  std::printf("zeta at 29 s %.3f m, 50 s %.3f m, 80 s %.3f m, 120 s %.3f m; highest %.3f m\n", zeta_at[0], zeta_at[1],
+              zeta_at[2], zeta_at[3], highest);
+  EXPECT_NEAR(zeta_at[0], -10.0, 0.05) << "held where it was armed";
+  EXPECT_NEAR(zeta_at[1], -10.0 + 0.25 * 20.0, 0.3) << "rising at 0.25 m/s from 30 s";
+  EXPECT_NEAR(zeta_at[2], -0.5, 0.1) << "arrived (at 68 s)";
+  EXPECT_NEAR(zeta_at[3], -0.5, 0.02) << "and holds there";
+  EXPECT_LT(highest, -0.3) << "it does not break the surface";
+  EXPECT_EQ(rig.fc().controller().mode(), fw::FlightMode::TrackSetpoint);
+  EXPECT_TRUE(rig.fc().controller().surfacing());
+  EXPECT_EQ(rig.fc().controller().counters().surfacing_entries, 1u);
+  EXPECT_EQ(rig.fc().controller().counters().failsafe_entries, 0u);
 }
 
 // A flight controller that goes silent mid-flight (the review's case: stopped 5 s into the helix)

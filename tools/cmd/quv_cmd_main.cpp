@@ -28,7 +28,7 @@ namespace {
 constexpr uint8_t kPrioCommand = 6;
 constexpr uint8_t kPrioSetpoint = 10;
 constexpr uint8_t kPrioNodeStatus = 31;
-const char* const kModeNames[] = {"disarmed", "hold", "track-setpoint", "track-builtin", "failsafe-nav", "failsafe-esc"};
+const char* const kModeNames[] = {"disarmed", "hold", "track-setpoint", "track-builtin", "failsafe-nav", "failsafe-esc", "failsafe-attitude"};
 
 int fail(int code, const std::string& msg) {
   std::fprintf(stderr, "quv-cmd: error: %s\n", msg.c_str());

@@ -79,7 +79,10 @@ int FcNode::poll(uint64_t now_us) {
       }
       case NodeStatus::kDataTypeId: {
         NodeStatus m;
-        if ((decoded = decode_transfer(t, m))) ++counters_.peer_status_received;
+        if ((decoded = decode_transfer(t, m))) {
+          ++counters_.peer_status_received;
+          if (fc_.on_peer_status(src, m, now_us)) ++counters_.peer_restarts;
+        }
         break;
       }
       default:
@@ -109,7 +112,11 @@ StepOutput FcNode::tick(uint64_t now_us) {
   // whichever comes first: in lockstep before the start, time stands still, and a node that joins
   // the bus then must still hear us.
   const bool mode_changed = fc_.mode() != last_mode_;
-  if (mode_changed && fc_.mode() == FlightMode::FailsafeEsc) send_esc_failsafe_log();
+  if (mode_changed && is_failsafe(fc_.mode())) send_failsafe_log();
+  if (fc_.counters().surfacing_entries != surfacing_told_) {
+    surfacing_told_ = fc_.counters().surfacing_entries;
+    send_surfacing_log();
+  }
   const bool new_rejections = fc_.counters().total_rejected() != rejected_at_status_;
   ++ticks_since_status_;
   if (mode_changed || !status_sent_ || now_us - last_status_us_ >= 1000000 ||
@@ -142,21 +149,22 @@ void FcNode::keep_alive(uint64_t wall_us) {
   statuses_at_alive_ = statuses_sent_;
 }
 
-// Which ESC and why, for the operator: NodeStatus only has room for the mode.
-void FcNode::send_esc_failsafe_log() {
-  const EscFault& f = fc_.last_esc_fault();
+// Which ESC or node and why, for the operator: NodeStatus only has room for the mode.
+void FcNode::send_failsafe_log() {
+  char text[LogMessage::kMaxTextLen + 1];
+  const size_t len = describe_failsafe(fc_.last_failsafe(), cfg_.escs.error_window_us, cfg_.escs.speed_fault_us, text,
+                                       sizeof text);
+  send_log(LogMessage::kError, text, len);
+}
+
+void FcNode::send_surfacing_log() {
+  const SetpointLoss& l = cfg_.setpoint_loss;
   char text[LogMessage::kMaxTextLen + 1];
   TextLine line(text, sizeof text);
-  line.text("failsafe: ESC ").dec(f.esc).text(" (M").dec(f.esc + 1u).text(") ").text(esc_fault_name(f.kind));
-  switch (f.kind) {
-    case EscFaultKind::kSilent: line.text(" for ").dec(f.detail / 1000u).text(" ms"); break;
-    case EscFaultKind::kErrors: line.text(": ").dec(f.detail).text(" new within ").dec(cfg_.escs.error_window_us / 1000u).text(" ms"); break;
-    case EscFaultKind::kSpeed:
-      line.text(": ").dec(f.detail).text(" rpm from its command for over ").dec(cfg_.escs.speed_fault_us / 1000u).text(" ms");
-      break;
-    case EscFaultKind::kNone: break;
-  }
-  send_log(LogMessage::kError, text, line.length());
+  line.text("setpoints lost for ").dec(l.surface_after_us / 1000000u).text(" s: surfacing at ");
+  line.dec(static_cast<uint32_t>(l.ascent_speed_m_s * 1000.0f + 0.5f)).text(" mm/s to ");
+  line.dec(static_cast<uint32_t>(l.below_surface_m * 1000.0f + 0.5f)).text(" mm below the surface");
+  send_log(LogMessage::kWarning, text, line.length());
 }
 
 void FcNode::send_log(uint8_t level, const char* text, size_t len) {
@@ -186,8 +194,8 @@ bool step_on_navigation(FcNode& node, uint64_t& now_us) {
 void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
   NodeStatus s;
   s.uptime_sec = static_cast<uint32_t>((now_us - boot_us_) / 1000000);
-  const bool failsafe = fc_.mode() == FlightMode::FailsafeNav || fc_.mode() == FlightMode::FailsafeEsc;
-  const bool warning = fc_.holding_last_setpoint() || (last.controller_ran && (last.control_flags & kCtrlRejected)) ||
+  const bool failsafe = is_failsafe(fc_.mode());
+  const bool warning = fc_.holding_last_setpoint() || fc_.surfacing() || (last.controller_ran && (last.control_flags & kCtrlRejected)) ||
                        boot_.abnormal();
   s.health = failsafe ? NodeStatus::kHealthError : (warning ? NodeStatus::kHealthWarning : NodeStatus::kHealthOk);
   s.mode = NodeStatus::kModeOperational;

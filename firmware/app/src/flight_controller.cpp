@@ -14,8 +14,13 @@ const char* flight_mode_name(FlightMode m) {
     case FlightMode::TrackBuiltin: return "track-builtin";
     case FlightMode::FailsafeNav: return "failsafe-nav";
     case FlightMode::FailsafeEsc: return "failsafe-esc";
+    case FlightMode::FailsafeAttitude: return "failsafe-attitude";
   }
   return "?";
+}
+
+bool is_failsafe(FlightMode m) {
+  return m == FlightMode::FailsafeNav || m == FlightMode::FailsafeEsc || m == FlightMode::FailsafeAttitude;
 }
 
 const char* rejection_name(Rejection r) {
@@ -58,15 +63,26 @@ bool is_armed(FlightMode m) { return m == FlightMode::Hold || m == FlightMode::T
 }  // namespace
 
 FlightController::FlightController(const FcConfig& cfg)
-    : cfg_(cfg), law_(cfg.controller, cfg.gains), escs_(cfg.escs, cfg.thrusters) {}
+    : cfg_(cfg), law_(cfg.controller, cfg.gains), escs_(cfg.escs, cfg.thrusters), peers_(cfg.peer_offline_timeout_us) {}
 
 void FlightController::on_esc_status(const dronecan::EscStatus& m, uint64_t now_us) {
   escs_.on_status(m, last_output_.raw, now_us);  // against what was sent last
 }
 
+bool FlightController::on_peer_status(uint8_t source, const dronecan::NodeStatus& m, uint64_t now_us) {
+  return peers_.on_status(source, m, now_us);
+}
+
 Rejection FlightController::reject(Rejection r) {
   ++counters_.rejected[static_cast<int>(r)];
   return r;
+}
+
+Rejection FlightController::reject_nav(Rejection r, uint32_t attitude_mrad) {
+  // An attitude fault outranks the others: it says where the vehicle is, not that a sensor lies.
+  if (nav_rejected_since_ != Rejection::kNavAttitude) nav_rejected_since_ = r;
+  if (r == Rejection::kNavAttitude && attitude_mrad > nav_rejected_attitude_mrad_) nav_rejected_attitude_mrad_ = attitude_mrad;
+  return reject(r);
 }
 
 bool FlightController::nav_fresh(uint64_t now_us) const {
@@ -80,14 +96,17 @@ bool FlightController::setpoint_fresh(uint64_t now_us) const {
 Rejection FlightController::on_nav(uint8_t source, const dronecan::NavigationState& m, uint64_t now_us) {
   if (source != cfg_.nodes.navigation) return reject(Rejection::kNavFromUnknownNode);
   const float v[10] = {m.xi, m.eta, m.zeta, m.phi, m.theta, m.u, m.v, m.w, m.p, m.q};
-  if (!all_finite(v, 10)) return reject(Rejection::kNavNonFinite);
+  if (!all_finite(v, 10)) return reject_nav(Rejection::kNavNonFinite);
   const NavState<Scalar> x{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]};
-  if (!nav_state_valid(x, cfg_.controller.max_attitude)) return reject(Rejection::kNavAttitude);
+  if (!nav_state_valid(x, cfg_.controller.max_attitude)) {
+    const float worst = std::fmax(std::fabs(x.phi), std::fabs(x.theta));
+    return reject_nav(Rejection::kNavAttitude, worst < 1.0e6f ? static_cast<uint32_t>(worst * 1000.0f) : 1000000000u);
+  }
   // Plausible magnitudes: a state beyond these is a sensor fault, not a vehicle.
   for (int i = 0; i < 3; ++i)
-    if (std::fabs(v[i]) > kMaxNavPosition_m) return reject(Rejection::kNavImplausible);
+    if (std::fabs(v[i]) > kMaxNavPosition_m) return reject_nav(Rejection::kNavImplausible);
   for (int i = 5; i < 10; ++i)
-    if (std::fabs(v[i]) > kMaxNavRate) return reject(Rejection::kNavImplausible);
+    if (std::fabs(v[i]) > kMaxNavRate) return reject_nav(Rejection::kNavImplausible);
   // A timestamp a little older than the last is a reordered sample; one far older means the
   // navigation source restarted its clock (or the last one was stamped wrongly far ahead):
   // start again from it rather than refuse every later sample.
@@ -96,6 +115,8 @@ Rejection FlightController::on_nav(uint8_t source, const dronecan::NavigationSta
     ++counters_.nav_time_resets;
   }
   nav_ = x;
+  nav_rejected_since_ = Rejection::kNone;
+  nav_rejected_attitude_mrad_ = 0;
   nav_stamp_us_ = m.timestamp_usec;
   nav_rx_us_ = now_us;
   have_nav_ = true;
@@ -122,6 +143,7 @@ Rejection FlightController::on_setpoint(uint8_t source, const dronecan::Trajecto
   have_setpoint_ = true;
   setpoint_rx_us_ = now_us;
   holding_setpoint_ = false;
+  surfacing_ = false;  // the operator is back
   ++counters_.setpoints_accepted;
   return Rejection::kNone;
 }
@@ -161,9 +183,9 @@ Rejection FlightController::on_arm_command(uint8_t source, const dronecan::ArmCo
     ++counters_.commands_accepted;
     return Rejection::kNone;
   }
-  if (!nav_fresh(now_us)) return reject(Rejection::kArmWithoutFreshNav);
+  if (!nav_fresh(now_us) || peers_.offline(cfg_.nodes.navigation, now_us)) return reject(Rejection::kArmWithoutFreshNav);
   if (m.mode == dronecan::ArmCommand::kModeTrackBuiltin && !have_builtin_) return reject(Rejection::kArmWithoutTrajectory);
-  if (escs_.silent(now_us)) return reject(Rejection::kArmWithSilentEsc);
+  if (escs_.silent(now_us) || peers_.offline(cfg_.nodes.escs, now_us)) return reject(Rejection::kArmWithSilentEsc);
   arm(static_cast<FlightMode>(m.mode), now_us);
   ++counters_.commands_accepted;
   return Rejection::kNone;
@@ -185,6 +207,8 @@ void FlightController::arm(FlightMode mode, uint64_t now_us) {
   }
   if (mode == FlightMode::Hold) hold_ = hold_point(nav_.xi, nav_.eta, nav_.zeta);
   holding_setpoint_ = false;
+  surfacing_ = false;
+  armed_us_ = now_us;
   mode_ = mode;
 }
 
@@ -194,7 +218,31 @@ void FlightController::arm(FlightMode mode, uint64_t now_us) {
 void FlightController::forget_plan() {
   have_setpoint_ = false;
   holding_setpoint_ = false;
+  surfacing_ = false;
   have_builtin_ = false;
+}
+
+// The second stage of the setpoint loss (fc_config.hpp, SetpointLoss): from surface_after_us
+// after the loss, the hold point's ζ rises at the ascent speed to below_surface_m under the
+// surface, its position in the plane kept. Time-based, so it needs no state beyond the flag.
+TrajectoryPoint<Scalar> FlightController::surface_if_lost_long(const TrajectoryPoint<Scalar>& hold, uint64_t lost_us,
+                                                              uint64_t now_us) {
+  const SetpointLoss& l = cfg_.setpoint_loss;
+  if (l.surface_after_us == 0 || now_us < lost_us || now_us - lost_us <= l.surface_after_us) return hold;
+  if (!surfacing_) ++counters_.surfacing_entries;
+  surfacing_ = true;
+  const Scalar top = l.surface_zeta_m - l.below_surface_m;
+  if (hold.pos[2] >= top) return hold;  // already as high: no dive to reach it
+  const uint64_t rising_us = now_us - lost_us - l.surface_after_us;
+  const Scalar risen = seconds_from_us(rising_us < UINT32_MAX ? rising_us : UINT32_MAX) * l.ascent_speed_m_s;
+  TrajectoryPoint<Scalar> p = hold;
+  if (hold.pos[2] + risen >= top) {
+    p.pos[2] = top;
+  } else {
+    p.pos[2] = hold.pos[2] + risen;
+    p.vel[2] = l.ascent_speed_m_s;
+  }
+  return p;
 }
 
 TrajectoryPoint<Scalar> FlightController::reference(uint64_t now_us) {
@@ -202,31 +250,68 @@ TrajectoryPoint<Scalar> FlightController::reference(uint64_t now_us) {
     case FlightMode::TrackBuiltin: return builtin_point(builtin_, now_us);
     case FlightMode::TrackSetpoint:
       if (setpoint_fresh(now_us)) return setpoint_;
-      if (!have_setpoint_) return hold_;
+      // None since arming: the position at arming.
+      if (!have_setpoint_) return surface_if_lost_long(hold_, armed_us_, now_us);
       // Setpoints stopped: hold the last one's position (no velocity, no acceleration).
       if (!holding_setpoint_) ++counters_.setpoint_hold_entries;
       holding_setpoint_ = true;
-      return hold_point(setpoint_.pos[0], setpoint_.pos[1], setpoint_.pos[2]);
+      return surface_if_lost_long(hold_point(setpoint_.pos[0], setpoint_.pos[1], setpoint_.pos[2]),
+                                  setpoint_rx_us_ + cfg_.setpoint_timeout_us, now_us);
     default: return hold_;
   }
 }
 
-StepOutput FlightController::step(uint64_t now_us) {
-  if (is_armed(mode_) && !nav_fresh(now_us)) {
-    mode_ = FlightMode::FailsafeNav;
-    ++counters_.failsafe_entries;
-    forget_plan();
-  }
-  if (is_armed(mode_)) {
-    if (const EscFault f = escs_.check(now_us)) {
-      // Stop, not fly on three: the allocation needs all four to cancel the yaw moment, which the
-      // law does not control; the vehicle is close to neutral and drifts.
-      mode_ = FlightMode::FailsafeEsc;
-      last_esc_fault_ = f;
-      ++counters_.failsafe_entries;
-      ++counters_.esc_failsafe_entries;
-      forget_plan();
+// The first failsafe that holds at now_us, in order of what it says about the vehicle: no
+// trustworthy state (stale, implausible, flipped), its source gone, then the ESCs.
+FailsafeCause FlightController::failsafe_cause(uint64_t now_us) const {
+  if (!nav_fresh(now_us)) {
+    const uint32_t since = have_nav_ && now_us >= nav_rx_us_ && now_us - nav_rx_us_ < UINT32_MAX
+                               ? static_cast<uint32_t>(now_us - nav_rx_us_) : UINT32_MAX;
+    switch (nav_rejected_since_) {
+      case Rejection::kNavAttitude: return {FailsafeKind::kAttitude, cfg_.nodes.navigation, nav_rejected_attitude_mrad_};
+      case Rejection::kNavNonFinite:
+      case Rejection::kNavImplausible: return {FailsafeKind::kNavImplausible, cfg_.nodes.navigation, since};
+      default: return {FailsafeKind::kNavStale, cfg_.nodes.navigation, since};
     }
+  }
+  if (peers_.offline(cfg_.nodes.navigation, now_us))
+    return {FailsafeKind::kNavNodeOffline, cfg_.nodes.navigation,
+            static_cast<uint32_t>(peers_.silent_for_us(cfg_.nodes.navigation, now_us))};
+  if (const EscFault f = escs_.check(now_us)) {
+    const FailsafeKind k = f.kind == EscFaultKind::kSilent   ? FailsafeKind::kEscSilent
+                           : f.kind == EscFaultKind::kErrors ? FailsafeKind::kEscErrors
+                                                             : FailsafeKind::kEscSpeed;
+    return {k, f.esc, f.detail};
+  }
+  if (peers_.offline(cfg_.nodes.escs, now_us))
+    return {FailsafeKind::kEscNodeOffline, cfg_.nodes.escs, static_cast<uint32_t>(peers_.silent_for_us(cfg_.nodes.escs, now_us))};
+  return {};
+}
+
+// Every failsafe stops all four thrusters. Not fly on three after an ESC fault: the allocation
+// needs all four to cancel the yaw moment, which the law does not control; the vehicle is close
+// to neutral and drifts where it is.
+void FlightController::enter_failsafe(const FailsafeCause& c) {
+  switch (c.kind) {
+    case FailsafeKind::kAttitude: mode_ = FlightMode::FailsafeAttitude; break;
+    case FailsafeKind::kEscSilent:
+    case FailsafeKind::kEscErrors:
+    case FailsafeKind::kEscSpeed:
+    case FailsafeKind::kEscNodeOffline:
+      mode_ = FlightMode::FailsafeEsc;
+      ++counters_.esc_failsafe_entries;
+      break;
+    default: mode_ = FlightMode::FailsafeNav; break;
+  }
+  last_failsafe_ = c;
+  ++counters_.failsafe_entries;
+  forget_plan();
+}
+
+StepOutput FlightController::step(uint64_t now_us) {
+  if (is_armed(mode_)) {
+    const FailsafeCause c = failsafe_cause(now_us);
+    if (c.kind != FailsafeKind::kNone) enter_failsafe(c);
   }
   if (!is_armed(mode_)) {
     stepped_ = false;

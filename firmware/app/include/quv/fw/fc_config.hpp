@@ -31,6 +31,18 @@ struct SetpointEnvelope {
   Scalar max_accel_m_s2 = 2.0f;         // |acceleration|
 };
 
+/// Setpoints lost in track-setpoint: after setpoint_timeout_us the last one's position is held;
+/// after surface_after_us more (or that long after arming with none at all) the vehicle rises to
+/// just below the surface and holds there. Surface, not stop: a vehicle close to neutral that
+/// stops stays at depth, where nobody finds it; at the surface it can be seen and recovered, and
+/// held there it stays under control until the operator is back (a new setpoint takes over).
+struct SetpointLoss {
+  uint32_t surface_after_us = 30000000;  // zero: hold for ever
+  Scalar surface_zeta_m = 0.0f;          // ζ (up) of the water surface in the navigation frame
+  Scalar below_surface_m = 0.5f;         // where to hold: this far below it
+  Scalar ascent_speed_m_s = 0.25f;
+};
+
 /// When an ESC is lost or failing (esc_monitor.hpp): any of these while armed stops the thrusters.
 /// A zero time turns its check off.
 struct EscLimits {
@@ -46,7 +58,9 @@ struct FcConfig {
   uint32_t loop_period_us = 10000;        // the control period (100 Hz): the timer's, exact in µs
   uint32_t nav_timeout_us = 100000;       // nav older than this is stale: thrusters stop (failsafe)
   uint32_t setpoint_timeout_us = 500000;  // no setpoint for this long: hold the last one
+  SetpointLoss setpoint_loss;             // ... and then surface
   EscLimits escs;
+  uint32_t peer_offline_timeout_us = 3000000;  // DroneCAN's OFFLINE_TIMEOUT_MS; zero: not judged
   SetpointEnvelope envelope;
   ControllerConfig<Scalar> controller;
   NitsmcGains<Scalar> gains;

@@ -28,6 +28,7 @@ struct FcNodeCounters {
   uint32_t esc_status_received = 0;
   uint32_t esc_status_rejected = 0;  // from a node other than the ESCs', or an index beyond 3
   uint32_t peer_status_received = 0; // NodeStatus of the other nodes
+  uint32_t peer_restarts = 0;        // of them, showing a restart (uptime gone back)
   uint32_t undecodable = 0;          // a complete transfer whose payload did not decode
   uint32_t unexpected_type = 0;      // subscribed but not handled (none today)
   uint32_t loop_overruns = 0;        // control periods the board's loop started late (report_overrun)
@@ -70,7 +71,8 @@ class FcNode {
  private:
   void send_node_status(uint64_t now_us, const StepOutput& last);
   void send_boot_log();
-  void send_esc_failsafe_log();
+  void send_failsafe_log();
+  void send_surfacing_log();
   void send_log(uint8_t level, const char* text, size_t len);
 
   FcConfig cfg_;
@@ -92,6 +94,7 @@ class FcNode {
   FlightMode last_mode_ = FlightMode::Disarmed;
   uint64_t last_nav_stamp_us_ = 0;
   uint64_t last_tick_us_ = 0;
+  uint32_t surfacing_told_ = 0;  // surfacing_entries already told in a LogMessage
   uint32_t statuses_sent_ = 0;
   uint32_t statuses_at_alive_ = 0;  // statuses_sent_ when keep_alive last looked ...
   uint64_t alive_wall_us_ = 0;      // ... and the time it did, on its clock

@@ -9,12 +9,15 @@
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
+#include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
 #include "quv/fw/esc_monitor.hpp"
+#include "quv/fw/failsafe_cause.hpp"
 #include "quv/fw/fc_config.hpp"
+#include "quv/fw/peer_monitor.hpp"
 #include "quv/fw/reference_source.hpp"
 
 namespace quv::fw {
@@ -26,8 +29,11 @@ enum class FlightMode : uint8_t {
   TrackBuiltin = 3,   // track the started built-in trajectory
   FailsafeNav = 4,    // armed, but the navigation state went stale: thrusters stopped until re-armed
   FailsafeEsc = 5,    // armed, but an ESC went silent, counts errors or misses its speed: stopped until re-armed
+  FailsafeAttitude = 6,  // armed, but the vehicle's attitude left the model's validity (|φ|, |θ|): stopped
 };
 const char* flight_mode_name(FlightMode m);
+/// One of the failsafe modes (thrusters stopped until a disarm and a new arm).
+bool is_failsafe(FlightMode m);
 
 /// Why an input was not used. Each has a counter in FcCounters.
 enum class Rejection : uint8_t {
@@ -45,7 +51,7 @@ enum class Rejection : uint8_t {
   kCommandInvalid,         // unknown mode or trajectory kind, bad scale
   kArmWithoutFreshNav,
   kArmWithoutTrajectory,
-  kArmWithSilentEsc,       // an ESC that has reported is silent now (esc_monitor.hpp)
+  kArmWithSilentEsc,       // an ESC, or the ESC node, that has reported is silent now
   kCount,
 };
 inline constexpr int kRejectionCount = static_cast<int>(Rejection::kCount);
@@ -59,10 +65,11 @@ struct FcCounters {
   uint32_t control_steps = 0;
   uint32_t controller_rejected_steps = 0;  // the law refused a step (flagged): zero output
   uint32_t allocation_saturated_steps = 0;
-  uint32_t failsafe_entries = 0;      // of either kind
-  uint32_t esc_failsafe_entries = 0;  // of them, for an ESC
+  uint32_t failsafe_entries = 0;      // of any kind
+  uint32_t esc_failsafe_entries = 0;  // of them, for an ESC or the ESC node
   uint32_t nav_time_resets = 0;  // the navigation clock went back by more than 1 s: taken as a restart
   uint32_t setpoint_hold_entries = 0;
+  uint32_t surfacing_entries = 0;  // setpoints lost for setpoint_loss.surface_after_us: rising
   uint32_t count(Rejection r) const { return rejected[static_cast<int>(r)]; }
   uint32_t total_rejected() const;
 };
@@ -87,6 +94,8 @@ class FlightController {
   Rejection on_arm_command(uint8_t source, const dronecan::ArmCommand& msg, uint64_t now_us);
   /// A report of ESC msg.esc_index, already checked to come from the ESC node with an index < 4.
   void on_esc_status(const dronecan::EscStatus& msg, uint64_t now_us);
+  /// Another node's NodeStatus. Returns true when it shows that node restarted.
+  bool on_peer_status(uint8_t source, const dronecan::NodeStatus& msg, uint64_t now_us);
 
   /// The flight controller's own disarm (its program stopping), as a disarm command would.
   void disarm();
@@ -100,10 +109,13 @@ class FlightController {
   bool nav_fresh(uint64_t now_us) const;
   bool setpoint_fresh(uint64_t now_us) const;
   bool holding_last_setpoint() const { return mode_ == FlightMode::TrackSetpoint && holding_setpoint_; }
+  /// In track-setpoint with setpoints lost for long: rising to, or holding just below, the surface.
+  bool surfacing() const { return mode_ == FlightMode::TrackSetpoint && surfacing_; }
   const FcCounters& counters() const { return counters_; }
   const EscMonitor& escs() const { return escs_; }
-  /// What put it in FailsafeEsc the last time (kind kNone before that).
-  const EscFault& last_esc_fault() const { return last_esc_fault_; }
+  const PeerMonitor& peers() const { return peers_; }
+  /// What put it in a failsafe the last time (kind kNone before that).
+  const FailsafeCause& last_failsafe() const { return last_failsafe_; }
   const FcConfig& config() const { return cfg_; }
 
  private:
@@ -113,26 +125,37 @@ class FlightController {
   static constexpr uint64_t kNavReorderWindow_us = 1000000;
   static constexpr Scalar kMaxTrajectoryScale = 100.0f;
   void forget_plan();
+  FailsafeCause failsafe_cause(uint64_t now_us) const;
+  void enter_failsafe(const FailsafeCause& c);
+  Rejection reject_nav(Rejection r, uint32_t attitude_mrad = 0);
   Rejection reject(Rejection r);
   bool setpoint_in_envelope(const dronecan::TrajectorySetpoint& msg) const;
   void arm(FlightMode mode, uint64_t now_us);
   TrajectoryPoint<Scalar> reference(uint64_t now_us);
+  TrajectoryPoint<Scalar> surface_if_lost_long(const TrajectoryPoint<Scalar>& hold, uint64_t lost_us, uint64_t now_us);
 
   FcConfig cfg_;
   Law law_;
   FlightMode mode_ = FlightMode::Disarmed;
   FcCounters counters_{};
   EscMonitor escs_;
-  EscFault last_esc_fault_{};
+  PeerMonitor peers_;
+  FailsafeCause last_failsafe_{};
 
   bool have_nav_ = false;
   uint64_t nav_rx_us_ = 0, nav_stamp_us_ = 0;
   NavState<Scalar> nav_{};
+  // What was wrong with the states rejected since the last accepted one: it names the failsafe
+  // when navigation goes stale (a vehicle that flipped, rather than a lost sensor).
+  Rejection nav_rejected_since_ = Rejection::kNone;
+  uint32_t nav_rejected_attitude_mrad_ = 0;
 
   bool have_setpoint_ = false;
   uint64_t setpoint_rx_us_ = 0;
   TrajectoryPoint<Scalar> setpoint_{};
   bool holding_setpoint_ = false;
+  bool surfacing_ = false;
+  uint64_t armed_us_ = 0;
 
   bool have_builtin_ = false;
   BuiltinRun builtin_{};
