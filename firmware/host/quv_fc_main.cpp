@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
       next += period_us;
       if (wall.now_us() > next + period_us) {  // more than a period late: count it, do not burst
         ++overruns;
+        node.report_overrun();
         next = wall.now_us();
       }
       hal::sleep_until_us(next);

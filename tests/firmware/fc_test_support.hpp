@@ -292,6 +292,8 @@ class Rig {
   }
 
   int poll(uint64_t t_us) { return fc_.poll(t_us); }
+  /// The board's report that the period just run took too long.
+  void report_overrun() { fc_.report_overrun(); }
 
   /// One control period; checks and records what the FC put on the bus in it.
   fw::StepOutput tick(uint64_t t_us) { return record(t_us, fc_.tick(t_us)); }

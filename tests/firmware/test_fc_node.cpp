@@ -1411,6 +1411,36 @@ TEST(FcNodeStatus, KeepAliveBeatsOnTheWallClockWhileNodeTimeStandsStill) {
   EXPECT_EQ(rig.status.size(), before + 3u);
 }
 
+// A streak of overruns (the board reports each period that ran too long): WARNING while it
+// lasts, a LogMessage once per streak, back to OK with the first period on time.
+TEST(FcNodeStatus, AnOverrunStreakWarnsOnceAndClears) {
+  Rig rig;
+  uint64_t t = 0;
+  auto period = [&](bool overran) {
+    rig.tick(t);
+    if (overran) rig.report_overrun();
+    t += kPeriodUs;
+  };
+  for (int k = 0; k < 100; ++k) period(k % 2 == 0);  // every other one: no streak
+  EXPECT_TRUE(rig.logs.empty());
+  EXPECT_EQ(rig.fc().counters().loop_overruns, 50u);
+  for (int k = 0; k < 9; ++k) period(true);
+  period(false);  // nine in a row: not yet
+  EXPECT_TRUE(rig.logs.empty());
+  for (int k = 0; k < 150; ++k) period(true);  // 150 in a row: one message, at the 11th tick
+  ASSERT_EQ(rig.logs.size(), 1u);
+  EXPECT_EQ(rig.logs[0].t_us, t - 140 * kPeriodUs);
+  EXPECT_EQ(rig.logs[0].level, dronecan::LogMessage::kWarning);
+  EXPECT_EQ(rig.logs[0].text, "loop overruns: 10 periods in a row took longer than 10000 us");
+  EXPECT_EQ(rig.status.back().s.health, NodeStatus::kHealthWarning);
+  for (int k = 0; k < 150; ++k) period(false);
+  EXPECT_EQ(rig.status.back().s.health, NodeStatus::kHealthOk);
+  for (int k = 0; k < 10; ++k) period(true);
+  period(false);
+  EXPECT_EQ(rig.logs.size(), 2u) << "a second streak is told again";
+  EXPECT_EQ(rig.fc().counters().overrun_streaks, 2u);
+}
+
 TEST(FcNodeStatus, VendorCodeBits) {
   Rig rig;
   auto next_status = [&](uint64_t& t, auto&& each_tick) -> StatusRecord {

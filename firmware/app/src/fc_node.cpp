@@ -100,6 +100,12 @@ StepOutput FcNode::tick(uint64_t now_us) {
     booted_ = true;
     if (boot_.abnormal()) send_boot_log();
   }
+  if (!overran_) overrun_streak_ = 0;  // the period before was on time
+  overran_ = false;
+  if (overrun_streak_ == kOverrunStreak) {
+    ++counters_.overrun_streaks;
+    send_overrun_log();
+  }
   const StepOutput out = fc_.step(now_us);
   last_tick_us_ = now_us;
   // Every period, armed or not: zero while disarmed, so the ESCs see a live, stopped command.
@@ -167,6 +173,14 @@ void FcNode::send_surfacing_log() {
   send_log(LogMessage::kWarning, text, line.length());
 }
 
+void FcNode::send_overrun_log() {
+  char text[LogMessage::kMaxTextLen + 1];
+  TextLine line(text, sizeof text);
+  line.text("loop overruns: ").dec(kOverrunStreak).text(" periods in a row took longer than ");
+  line.dec(cfg_.loop_period_us).text(" us");
+  send_log(LogMessage::kWarning, text, line.length());
+}
+
 void FcNode::send_log(uint8_t level, const char* text, size_t len) {
   LogMessage m;
   m.level = level;
@@ -195,7 +209,8 @@ void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
   NodeStatus s;
   s.uptime_sec = static_cast<uint32_t>((now_us - boot_us_) / 1000000);
   const bool failsafe = is_failsafe(fc_.mode());
-  const bool warning = fc_.holding_last_setpoint() || fc_.surfacing() || (last.controller_ran && (last.control_flags & kCtrlRejected)) ||
+  const bool warning = fc_.holding_last_setpoint() || fc_.surfacing() || overrun_streak_ >= kOverrunStreak ||
+                       (last.controller_ran && (last.control_flags & kCtrlRejected)) ||
                        boot_.abnormal();
   s.health = failsafe ? NodeStatus::kHealthError : (warning ? NodeStatus::kHealthWarning : NodeStatus::kHealthOk);
   s.mode = NodeStatus::kModeOperational;

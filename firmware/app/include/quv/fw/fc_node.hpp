@@ -32,6 +32,7 @@ struct FcNodeCounters {
   uint32_t undecodable = 0;          // a complete transfer whose payload did not decode
   uint32_t unexpected_type = 0;      // subscribed but not handled (none today)
   uint32_t loop_overruns = 0;        // control periods the board's loop started late (report_overrun)
+  uint32_t overrun_streaks = 0;      // of them, kOverrunStreak or more in a row
 };
 
 class FcNode {
@@ -58,8 +59,16 @@ class FcNode {
   /// a degraded clock) is told in a LogMessage at the first tick and keeps NodeStatus health at
   /// WARNING or worse (boot_report.hpp).
   void set_boot_report(const BootReport& report) { boot_ = report; }
-  /// The board's loop missed the start of a period (the step before took too long).
-  void report_overrun() { ++counters_.loop_overruns; }
+  /// The period just run took longer than a period (the board's loop lost the next start).
+  /// kOverrunStreak of them in a row: health WARNING until a period is on time again, and a
+  /// LogMessage once per streak. Not a failsafe: the step still runs, with its measured dt, and a
+  /// loop that stops altogether is caught by the watchdog and the ESCs' command timeout.
+  void report_overrun() {
+    ++counters_.loop_overruns;
+    ++overrun_streak_;
+    overran_ = true;
+  }
+  static constexpr uint32_t kOverrunStreak = 10;
 
   const FlightController& controller() const { return fc_; }
   const hal::DronecanNode& node() const { return node_; }
@@ -73,6 +82,7 @@ class FcNode {
   void send_boot_log();
   void send_failsafe_log();
   void send_surfacing_log();
+  void send_overrun_log();
   void send_log(uint8_t level, const char* text, size_t len);
 
   FcConfig cfg_;
@@ -95,6 +105,8 @@ class FcNode {
   uint64_t last_nav_stamp_us_ = 0;
   uint64_t last_tick_us_ = 0;
   uint32_t surfacing_told_ = 0;  // surfacing_entries already told in a LogMessage
+  uint32_t overrun_streak_ = 0;
+  bool overran_ = false;  // the period before this one overran
   uint32_t statuses_sent_ = 0;
   uint32_t statuses_at_alive_ = 0;  // statuses_sent_ when keep_alive last looked ...
   uint64_t alive_wall_us_ = 0;      // ... and the time it did, on its clock
