@@ -4,6 +4,7 @@ add_library(quv_fw_app STATIC
   app/src/esc_monitor.cpp
   app/src/peer_monitor.cpp
   app/src/failsafe_cause.cpp
+  app/src/text_line.cpp
   app/src/fc_config.cpp
   app/src/reference_source.cpp
   app/src/flight_controller.cpp

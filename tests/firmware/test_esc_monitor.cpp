@@ -2,7 +2,9 @@
 // as failing with errors, or as missing its commanded speed, and what restart() forgets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "quv/fw/esc_monitor.hpp"
 
@@ -128,6 +130,55 @@ TEST(EscMonitor, RestartForgetsDeviationsAndErrorsButNotSilence) {
   EXPECT_EQ(r.monitor.check(300 * kMs + r.cfg.escs.speed_fault_us + 1).kind, EscFaultKind::kSpeed);
   // Silence is the ESC's, not the flight's: restart does not hide it.
   EXPECT_EQ(r.monitor.check(700 * kMs + r.cfg.escs.status_timeout_us + 1).kind, EscFaultKind::kSilent);
+}
+
+// check() at random times between random reports (silence and speed; the error window has its
+// tests above) against the rules of esc_monitor.hpp applied afresh at every check: the monitor
+// skips its scan until the first deadline, and must not miss one by a microsecond.
+TEST(EscMonitor, RandomReportsAndChecksFollowTheRules) {
+  MonitorRig r;
+  std::mt19937 g(20261219);
+  const uint64_t T = r.cfg.escs.status_timeout_us, F = r.cfg.escs.speed_fault_us;
+  const double tol_rpm = r.cfg.escs.speed_tolerance * r.cfg.thrusters.omega_max * 60.0 / (2.0 * M_PI);
+  struct Model {
+    bool seen = false, deviating = false;
+    uint64_t last = 0, since = 0;
+  } m[4];
+  uint64_t t = 0;
+  int fired = 0, checks = 0;
+  for (int k = 0; k < 20000; ++k) {
+    t += g() % 100000;  // up to 0.1 s between events
+    if (g() % 3 != 0) {  // a report
+      const uint8_t i = uint8_t(g() % 4);
+      r.raw[i] = int16_t(int(g() % 16383) - 8191);
+      const bool off = g() % 8 == 0;
+      const int32_t rpm = r.rpm_of_raw(r.raw[i]) + (off ? int32_t(tol_rpm) + 50 : 0);
+      r.report(i, t, rpm);
+      if (off && !m[i].deviating) m[i].since = t;
+      m[i].deviating = off, m[i].seen = true, m[i].last = t;
+      continue;
+    }
+    // A check, at a random time up to 0.2 s ahead, or exactly at or just past a deadline.
+    uint64_t at = t + g() % 200000;
+    const uint8_t j = uint8_t(g() % 4);
+    if (g() % 2 == 0 && m[j].seen) at = std::max(t, m[j].last + T + g() % 2);
+    if (g() % 4 == 0 && m[j].deviating) at = std::max(t, m[j].since + F + g() % 2);
+    EscFaultKind want = EscFaultKind::kNone;
+    int want_esc = -1;
+    for (int i = 0; i < 4 && want_esc < 0; ++i)
+      if (m[i].seen && at > m[i].last + T) want = EscFaultKind::kSilent, want_esc = i;
+    for (int i = 0; i < 4 && want_esc < 0; ++i)
+      if (m[i].deviating && at > m[i].since + F) want = EscFaultKind::kSpeed, want_esc = i;
+    const EscFault f = r.monitor.check(at);
+    ++checks;
+    ASSERT_EQ(f.kind, want) << "k=" << k << " at=" << at;
+    if (want_esc >= 0) {
+      ++fired;
+      ASSERT_EQ(f.esc, want_esc) << "k=" << k;
+    }
+  }
+  EXPECT_GT(fired, checks / 10) << "the faults were reached often";
+  EXPECT_LT(fired, checks - checks / 10) << "and often not";
 }
 
 TEST(EscMonitor, ZeroTimesTurnChecksOff) {

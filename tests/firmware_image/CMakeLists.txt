@@ -20,3 +20,8 @@ add_test(NAME firmware.check_finds_semihosting
                  ${QUV_STM32F405_BUILD}/bin/quv-insn-bench-netduinoplus2.elf ${QUV_STM32F405_BUILD})
 set_tests_properties(firmware.check_finds_semihosting PROPERTIES LABELS firmware WILL_FAIL TRUE
                      FIXTURES_REQUIRED stm32f405_images)
+# The stack bound is each image's own: the QEMU image defines no CAN handler, so the board's must
+# not be counted in it (image_report.py once merged the call graphs of every image in the tree).
+add_test(NAME firmware.stack_bound_is_per_image
+         COMMAND bash -c "out=$(python3 ${PROJECT_SOURCE_DIR}/tools/firmware/image_report.py ${QUV_STM32F405_BUILD}/bin/quv-fc-netduinoplus2.elf --flash 1048576 --ram 131072 --callgraph-dir ${QUV_STM32F405_BUILD}) && echo \"$out\" && echo \"$out\" | grep -q USART1_IRQHandler && ! echo \"$out\" | grep -q CAN1_")
+set_tests_properties(firmware.stack_bound_is_per_image PROPERTIES LABELS firmware FIXTURES_REQUIRED stm32f405_images)

@@ -55,11 +55,29 @@ def symbol(title):
     return title.rsplit(":", 1)[-1]
 
 
-def read_callgraphs(directory):
+def image_of(path):
+    """The CMake target whose objects hold this .ci file (its CMakeFiles/<target>.dir), or None."""
+    m = re.search(r"CMakeFiles[/\\]([^/\\]+)\.dir[/\\]", path)
+    return m.group(1) if m else None
+
+
+def read_callgraphs(directory, image):
+    """The call graphs of the build's objects, less those of the other executables: every image
+    has its own main and interrupt handlers, and a graph merged across images would take the
+    deepest main of them all (the board's handlers counted in the QEMU image)."""
     frames, edges, labels = {}, {}, {}
     node = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
     edge = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
-    for path in glob.glob(os.path.join(directory, "**", "*.ci"), recursive=True):
+    paths = glob.glob(os.path.join(directory, "**", "*.ci"), recursive=True)
+    defines_main = set()
+    for path in paths:
+        with open(path, errors="replace") as f:
+            if re.search(r'node: \{ title: "main"', f.read()):
+                defines_main.add(image_of(path))
+    for path in paths:
+        owner = image_of(path)
+        if owner in defines_main and owner != image:
+            continue
         with open(path, errors="replace") as f:
             for line in f:
                 m = node.search(line)
@@ -110,7 +128,8 @@ def main():
     ram = stack_size + sum(s.get(k, 0) for k in (".data", ".bss", ".noinit"))
 
     linked = image_functions(args.elf, args.tool_prefix)
-    frames, edges, labels = read_callgraphs(args.callgraph_dir)
+    image = os.path.splitext(os.path.basename(args.elf))[0]
+    frames, edges, labels = read_callgraphs(args.callgraph_dir, image)
     indirect = [t for t in linked if t in labels and INDIRECT_NAMES.search(labels[t])]
     memo, notes = {}, set()
     thread = deepest("main", frames, edges, indirect, memo, set(), notes) + frames.get("Reset_Handler", UNKNOWN_FRAME)

@@ -17,7 +17,27 @@ const char* esc_fault_name(EscFaultKind k) {
 namespace {
 constexpr Scalar kRadPerSecPerRpm = Scalar(2.0 * 3.14159265358979323846 / 60.0);
 Scalar magnitude(Scalar x) { return x < Scalar(0) ? -x : x; }
+uint64_t saturating_add(uint64_t a, uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
 }  // namespace
+
+// Between two reports only time passes, so check() can fire no earlier than the first of the
+// silent and speed deadlines; an error fault depends on the reports alone. Kept so that the
+// control step (which checks every period) costs a comparison while all is well.
+void EscMonitor::update_quiet_until() {
+  uint64_t q = UINT64_MAX;
+  for (const Esc& e : esc_) {
+    if (e.seen && limits_.status_timeout_us != 0) {
+      const uint64_t d = saturating_add(e.last_us, limits_.status_timeout_us);
+      if (d < q) q = d;
+    }
+    if (limits_.error_window_us != 0 && e.window_open && e.errors - e.window_errors > limits_.max_new_errors) q = 0;
+    if (limits_.speed_fault_us != 0 && e.deviating) {
+      const uint64_t d = saturating_add(e.deviating_since_us, limits_.speed_fault_us);
+      if (d < q) q = d;
+    }
+  }
+  quiet_until_us_ = q;
+}
 
 EscMonitor::EscMonitor(const EscLimits& limits, const ThrusterParams<Scalar>& thrusters)
     : limits_(limits), thrusters_(thrusters) {}
@@ -46,6 +66,7 @@ void EscMonitor::on_status(const dronecan::EscStatus& m, const int16_t (&command
   } else {
     e.deviating = false;
   }
+  update_quiet_until();
 }
 
 EscFault EscMonitor::silent(uint64_t now_us) const {
@@ -58,7 +79,7 @@ EscFault EscMonitor::silent(uint64_t now_us) const {
   return {};
 }
 
-EscFault EscMonitor::check(uint64_t now_us) const {
+EscFault EscMonitor::scan(uint64_t now_us) const {
   if (const EscFault f = silent(now_us)) return f;
   for (uint8_t i = 0; i < kEscs; ++i) {
     const Esc& e = esc_[i];
@@ -78,6 +99,7 @@ void EscMonitor::restart(uint64_t now_us) {
     e.window_open = e.seen;
     e.deviating = false;
   }
+  update_quiet_until();
 }
 
 uint8_t EscMonitor::seen_mask() const {

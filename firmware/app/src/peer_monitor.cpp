@@ -36,8 +36,4 @@ uint64_t PeerMonitor::silent_for_us(uint8_t node_id, uint64_t now_us) const {
   return p == nullptr || now_us < p->last_us ? 0 : now_us - p->last_us;
 }
 
-bool PeerMonitor::offline(uint8_t node_id, uint64_t now_us) const {
-  return timeout_us_ != 0 && silent_for_us(node_id, now_us) > timeout_us_;
-}
-
 }  // namespace quv::fw

@@ -37,7 +37,8 @@ class EscMonitor {
   void on_status(const dronecan::EscStatus& m, const int16_t (&commanded_raw)[kEscs], uint64_t now_us);
 
   /// The first fault at now_us, or none. Speed and error faults count from the last restart().
-  EscFault check(uint64_t now_us) const;
+  /// Inline to its first comparison: the control step asks every period.
+  EscFault check(uint64_t now_us) const { return now_us <= quiet_until_us_ ? EscFault{} : scan(now_us); }
   /// Only the silent check: what arming must not ignore.
   EscFault silent(uint64_t now_us) const;
   /// At arming: speed deviations and error counts start afresh (a disarmed ESC is commanded zero
@@ -59,9 +60,12 @@ class EscMonitor {
     uint64_t deviating_since_us = 0;
     uint32_t deviation_rpm = 0;
   };
+  EscFault scan(uint64_t now_us) const;
+  void update_quiet_until();
   EscLimits limits_;
   ThrusterParams<Scalar> thrusters_;
   Esc esc_[kEscs];
+  uint64_t quiet_until_us_ = UINT64_MAX;  // check() finds nothing up to this time
 };
 
 }  // namespace quv::fw

@@ -29,7 +29,9 @@ class PeerMonitor {
 
   /// The node has reported and then been silent for longer than the timeout (never, if the
   /// timeout is zero). A node never heard from is not offline: it may not send NodeStatus.
-  bool offline(uint8_t node_id, uint64_t now_us) const;
+  bool offline(uint8_t node_id, uint64_t now_us) const {
+    return timeout_us_ != 0 && count_ != 0 && silent_for_us(node_id, now_us) > timeout_us_;
+  }
   /// How long since its last NodeStatus (0 if never heard from).
   uint64_t silent_for_us(uint8_t node_id, uint64_t now_us) const;
 
