@@ -71,9 +71,11 @@ int main(int argc, char** argv) {
   }
   hal::MonotonicClock wall;
   hal::SimulatedClock sim;
-  const hal::Clock& clock = lockstep ? static_cast<const hal::Clock&>(sim) : wall;
+  // Log lines carry the wall clock (as candump -l), in lockstep too: the simulated time of a
+  // step is in its NavigationState's timestamp.
+  const hal::RealTimeClock log_clock;
   std::unique_ptr<hal::CandumpLogPort> logged;
-  hal::CanPort* port = hal::with_optional_log(*can, clock, log_path, can->name(), logged);
+  hal::CanPort* port = hal::with_optional_log(*can, log_clock, log_path, can->name(), logged);
   if (!port) {
     std::fprintf(stderr, "quv-fc: error: cannot write log %s\n", log_path.c_str());
     return 1;

@@ -88,9 +88,11 @@ int main(int argc, char** argv) {
   if (!can->ok()) return fail(1, can->error());
   hal::MonotonicClock wall;
   hal::SimulatedClock sim;
-  const hal::Clock& clock = lockstep ? static_cast<const hal::Clock&>(sim) : wall;
+  // Log lines carry the wall clock (as candump -l), in lockstep too: the simulated time of a
+  // state is in its NavigationState's timestamp.
+  const hal::RealTimeClock log_clock;
   std::unique_ptr<hal::CandumpLogPort> logged;
-  hal::CanPort* port = hal::with_optional_log(*can, clock, log_path, can->name(), logged);
+  hal::CanPort* port = hal::with_optional_log(*can, log_clock, log_path, can->name(), logged);
   if (!port) return fail(1, "cannot write log " + log_path);
 
   const Plant plant(params.plant, /*hold_yaw=*/true);

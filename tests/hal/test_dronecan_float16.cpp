@@ -70,6 +70,10 @@ TEST(DroneCanFloat16, InfAndNanArePreserved) {
   EXPECT_TRUE(half_is_nan(float_to_half(std::numeric_limits<float>::quiet_NaN())));
   EXPECT_TRUE(half_is_nan(float_to_half(-std::numeric_limits<float>::quiet_NaN())));
   EXPECT_EQ(float_to_half(-std::numeric_limits<float>::quiet_NaN()) & 0x8000, 0x8000);
+  // The reference implementations' NaN: 0x7FFF, with the sign (libcanard, libuavcan).
+  EXPECT_EQ(float_to_half(std::numeric_limits<float>::quiet_NaN()), 0x7FFF);
+  EXPECT_EQ(float_to_half(-std::numeric_limits<float>::quiet_NaN()), 0xFFFF);
+  EXPECT_EQ(float_to_half(from_bits(0x7FC12345u)), 0x7FFF) << "the payload is not kept";
   // A NaN whose payload is only in the low bits must not become infinity.
   EXPECT_TRUE(half_is_nan(float_to_half(from_bits(0x7F800001u))));
   EXPECT_TRUE(half_is_nan(float_to_half(from_bits(0xFF800001u))));

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "quv/hal/posix_time.hpp"
@@ -34,6 +35,14 @@ TEST(PosixTime, MonotonicClockAndAbsoluteSleep) {
   EXPECT_LT(t1, deadline + 2000000);  // wide: shared machines
   sleep_until_us(t0);                 // a deadline in the past returns at once
   EXPECT_LT(c.now_us() - t1, 1000000u);
+}
+
+TEST(PosixTime, RealTimeClockIsTheEpochTime) {
+  const uint64_t before = uint64_t(time(nullptr)) * 1000000u;
+  const uint64_t t = RealTimeClock().now_us();
+  const uint64_t after = (uint64_t(time(nullptr)) + 1) * 1000000u;
+  EXPECT_GE(t, before);
+  EXPECT_LE(t, after);
 }
 
 TEST(PosixTime, WaitReadable) {

@@ -22,6 +22,11 @@ awk '/^----- BEGIN /{skip=1} !skip{print} /^----- END /{skip=0}' "$work/run.txt"
 for f in fc plant; do
   awk -v f="$f.log" '$0 == "----- BEGIN " f {on=1; next} $0 == "----- END " f {on=0} on' "$work/run.txt" >"$work/$f.log"
 done
+# Lockstep logs carry the wall clock (seconds since the epoch), not the simulated time.
+for f in fc plant; do
+  awk -v f="$f" 'NR == 1 { t = substr($1, 2) + 0; if (t < 1.6e9) { print "hil: " f ".log starts at " t " s, not at a wall-clock time"; exit 1 } }' \
+    "$work/$f.log" || exit 1
+done
 python3 "$src/tools/dronecan/check_candump.py" --quiet \
   --require uavcan.equipment.esc.RawCommand,uavcan.protocol.NodeStatus,uavcan.equipment.esc.Status,quv.NavigationState,quv.ArmCommand,quv.TrajectoryCommand \
   "$work/fc.log" "$work/plant.log"

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     hub.attach(*upstream.back());
   }
   // The log sees the bus from one more member's place: everything anyone sends.
-  hal::MonotonicClock wall;
+  const hal::RealTimeClock log_clock;  // as candump -l: lines up with other tools' logs
   std::unique_ptr<hal::CandumpLogPort> log;
   struct NullPort final : hal::CanPort {
     bool send(const hal::CanFrame&) override { return true; }
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     hal::CanPortStats stats() const override { return {}; }
   } listener;
   if (!log_path.empty()) {
-    log = std::make_unique<hal::CandumpLogPort>(listener, wall, log_path, "hub0");
+    log = std::make_unique<hal::CandumpLogPort>(listener, log_clock, log_path, "hub0");
     if (!log->ok()) return fail("cannot write log " + log_path);
     hub.attach(*log);
   }

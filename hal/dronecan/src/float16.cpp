@@ -41,8 +41,9 @@ std::uint16_t float_to_half(float f) {
 
   if ((ax & kF32ExpMask) == kF32ExpMask) {
     if (ax == kF32Inf) return static_cast<std::uint16_t>(sign | 0x7C00u);
-    // NaN: keep it quiet and keep the top 9 payload bits.
-    return static_cast<std::uint16_t>(sign | 0x7E00u | ((ax >> 13) & 0x01FFu));
+    // NaN: every payload bit set, as the DroneCAN reference implementations (libcanard's and
+    // libuavcan's converters) send it, so a byte-for-byte comparison with their output holds.
+    return static_cast<std::uint16_t>(sign | 0x7FFFu);
   }
   if (ax >= kF32HalfOverflow) return static_cast<std::uint16_t>(sign | 0x7C00u);
   if (ax >= kF32HalfMinNormal) {

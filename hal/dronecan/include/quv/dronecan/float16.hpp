@@ -1,7 +1,7 @@
 #pragma once
 // IEEE 754 binary16 <-> binary32 with integer-only code (no FPU or half type needed).
 // float -> half rounds to nearest, ties to even; overflow gives +-inf; inf stays inf; NaN stays
-// NaN (quiet, sign and the top payload bits kept). half -> float is exact.
+// NaN as 0x7FFF with its sign (what libcanard and libuavcan send). half -> float is exact.
 #include <cstdint>
 
 namespace quv::dronecan {

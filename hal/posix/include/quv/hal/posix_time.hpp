@@ -18,6 +18,17 @@ class MonotonicClock final : public Clock {
   }
 };
 
+/// Wall-clock time, µs since the Unix epoch (CLOCK_REALTIME): what candump -l writes, so that
+/// our bus logs line up with other tools' logs of the same bus. Not for schedules (it can jump).
+class RealTimeClock final : public Clock {
+ public:
+  uint64_t now_us() const override {
+    timespec ts{};
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return static_cast<uint64_t>(ts.tv_sec) * 1000000u + static_cast<uint64_t>(ts.tv_nsec) / 1000u;
+  }
+};
+
 class SimulatedClock final : public Clock {
  public:
   uint64_t now_us() const override { return now_; }
