@@ -20,7 +20,7 @@ target_compile_definitions(quv-sim PRIVATE QUV_PLOT_DIR="${PROJECT_SOURCE_DIR}/t
 
 # The plant as a bus node (host-in-the-loop).
 add_library(quv_sim_node STATIC src/plant_node.cpp)
-target_link_libraries(quv_sim_node PUBLIC quv_sim quv_hal_node)
+target_link_libraries(quv_sim_node PUBLIC quv_sim quv_hal_node quv_hal_faults)
 
 add_executable(quv-plant app/quv_plant_main.cpp)
 target_link_libraries(quv-plant PRIVATE quv_sim_node quv_hal_host_port quv_hal_candump quv_hal_posix CLI11::CLI11)

@@ -42,9 +42,17 @@ void Thrusters::follow(double dt_s) {
   // tau_m = 0 is an ideal motor: the speed is the command at once.
   const double decay = p_.tau_m > 0.0 ? std::exp(-dt_s / p_.tau_m) : 0.0;
   for (int i = 0; i < kCount; ++i) {
-    const double w = command_[i] + (omega_[i] - command_[i]) * decay;
+    const double target = fault_[i] == MotorFault::kStopped ? 0.0 : command_[i];
+    const double w = fault_[i] == MotorFault::kStuck ? stuck_[i] : target + (omega_[i] - target) * decay;
     omega_[i] = std::clamp(w, -p_.omega_max, p_.omega_max);
   }
+}
+
+void Thrusters::set_motor_fault(int i, MotorFault f, double stuck_speed) {
+  if (i < 0 || i >= kCount) return;
+  fault_[i] = f;
+  stuck_[i] = std::isfinite(stuck_speed) ? std::clamp(stuck_speed, -p_.omega_max, p_.omega_max) : 0.0;
+  if (f == MotorFault::kStuck) omega_[i] = stuck_[i];
 }
 
 void Thrusters::reset() {

@@ -14,8 +14,15 @@ namespace {
 constexpr uint64_t kMs = 1000;
 
 struct MonitorRig {
-  FcConfig cfg = default_fc_config();
-  EscMonitor monitor{cfg.escs, cfg.thrusters};
+  // tau_s < 0: the configured motor lag; 0: an ideal motor (expected speed = the command).
+  explicit MonitorRig(double tau_s = -1.0) : cfg(config(tau_s)), monitor(cfg.escs, cfg.thrusters) {}
+  static FcConfig config(double tau_s) {
+    FcConfig c = default_fc_config();
+    if (tau_s >= 0) c.thrusters.tau_m = Scalar(tau_s);
+    return c;
+  }
+  FcConfig cfg;
+  EscMonitor monitor;
   int16_t raw[4] = {0, 0, 0, 0};
 
   // The rpm of a speed commanded by `r` RawCommand steps: r / 8191 * omega_max in rad/s.
@@ -27,7 +34,8 @@ struct MonitorRig {
     m.esc_index = esc;
     m.rpm = rpm;
     m.error_count = errors;
-    monitor.on_status(m, raw, t);
+    monitor.on_command(raw, t);  // the flight controller sends every period
+    monitor.on_status(m, t);
   }
   // All four at the speed they are commanded, as a healthy set reports.
   void report_all(uint64_t t, uint32_t errors = 0) {
@@ -136,7 +144,7 @@ TEST(EscMonitor, RestartForgetsDeviationsAndErrorsButNotSilence) {
 // tests above) against the rules of esc_monitor.hpp applied afresh at every check: the monitor
 // skips its scan until the first deadline, and must not miss one by a microsecond.
 TEST(EscMonitor, RandomReportsAndChecksFollowTheRules) {
-  MonitorRig r;
+  MonitorRig r(/*tau_s=*/0.0);  // the rules below compare with the command itself
   std::mt19937 g(20261219);
   const uint64_t T = r.cfg.escs.status_timeout_us, F = r.cfg.escs.speed_fault_us;
   const double tol_rpm = r.cfg.escs.speed_tolerance * r.cfg.thrusters.omega_max * 60.0 / (2.0 * M_PI);
@@ -181,18 +189,57 @@ TEST(EscMonitor, RandomReportsAndChecksFollowTheRules) {
   EXPECT_LT(fired, checks - checks / 10) << "and often not";
 }
 
+// The expected speed is the commands through the motor's first-order lag, in closed form: from
+// rest toward w1 for 30 ms, then toward w2.
+TEST(EscMonitor, ExpectedSpeedFollowsTheCommandsOnTheMotorLag) {
+  MonitorRig r;
+  const double tau = r.cfg.thrusters.tau_m, wmax = r.cfg.thrusters.omega_max;
+  EXPECT_EQ(r.monitor.expected_speed(0, 0), 0.0f) << "before any command";
+  const int16_t a[4] = {8191, -4000, 0, 2000};
+  r.monitor.on_command(a, 1000 * kMs);
+  const double w1[4] = {wmax, -4000 * wmax / 8191, 0, 2000 * wmax / 8191};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(r.monitor.expected_speed(i, 1000 * kMs), 0.0, 1e-6);
+    EXPECT_NEAR(r.monitor.expected_speed(i, 1030 * kMs), w1[i] * (1 - std::exp(-0.030 / tau)), 1e-3 * wmax);
+  }
+  const int16_t b[4] = {0, 0, 8191, 0};
+  r.monitor.on_command(b, 1030 * kMs);
+  const double w2[4] = {0, 0, wmax, 0};
+  for (int i = 0; i < 4; ++i) {
+    const double at_switch = w1[i] * (1 - std::exp(-0.030 / tau));
+    const double want = w2[i] + (at_switch - w2[i]) * std::exp(-0.045 / tau);
+    EXPECT_NEAR(r.monitor.expected_speed(i, 1075 * kMs), want, 1e-3 * wmax) << i;
+  }
+  // A chattering command (full forward and back every 10 ms), which the motor cannot follow: a
+  // motor that does what its lag allows is no fault (it was, judged against the last command).
+  MonitorRig chatter;
+  double w = 0;
+  for (uint64_t k = 0; k < 300; ++k) {
+    const int16_t v = k % 2 ? 8191 : -8191;
+    for (int16_t& x : chatter.raw) x = v;
+    const double target = v * wmax / 8191;
+    if (k % 10 == 0)
+      for (uint8_t i = 0; i < 4; ++i) chatter.report(i, k * 10 * kMs, int32_t(std::lround(w * 60 / (2 * M_PI))));
+    else
+      chatter.monitor.on_command(chatter.raw, k * 10 * kMs);
+    w = target + (w - target) * std::exp(-0.010 / tau);  // the motor over the next period
+    EXPECT_FALSE(chatter.monitor.check(k * 10 * kMs + 1)) << k;
+  }
+}
+
 TEST(EscMonitor, ZeroTimesTurnChecksOff) {
   FcConfig cfg = default_fc_config();
   cfg.escs.status_timeout_us = cfg.escs.error_window_us = cfg.escs.speed_fault_us = 0;
   EscMonitor m(cfg.escs, cfg.thrusters);
   const int16_t raw[4] = {8000, 8000, 8000, 8000};
+  m.on_command(raw, 0);
   dronecan::EscStatus s;
   s.error_count = 1000000;
-  m.on_status(s, raw, 0);
+  m.on_status(s, 0);
   s.error_count = 0;
-  m.on_status(s, raw, 1);
+  m.on_status(s, 1);
   s.error_count = 1000000;
-  m.on_status(s, raw, 2);
+  m.on_status(s, 2);
   EXPECT_FALSE(m.check(3'600'000'000ull));
   EXPECT_STREQ(esc_fault_name(EscFaultKind::kSilent), "silent");
   EXPECT_STREQ(esc_fault_name(EscFaultKind::kErrors), "errors");

@@ -1,6 +1,6 @@
 # tests/hal_backends: the host-side HAL backends.
 #  - test_hal_backends (label unit): LoopbackBus, the candump log format and CandumpLogPort,
-#    the POSIX clocks.
+#    the POSIX clocks, FaultInjectionPort.
 #  - test_socketcan_port (label socketcan): SocketCanPort on a real kernel's vcan0, run through
 #    tools/vcan-vm.sh (here if this kernel has vcan, else in a throwaway qemu VM), so it is
 #    linked statically: the VM's rootfs is bare busybox.
@@ -8,8 +8,9 @@ quv_test(test_hal_backends unit
   test_loopback_bus.cpp
   test_candump.cpp
   test_posix_time.cpp
+  test_fault_injection_port.cpp
 )
-target_link_libraries(test_hal_backends PRIVATE quv_hal_loopback quv_hal_candump quv_hal_posix)
+target_link_libraries(test_hal_backends PRIVATE quv_hal_loopback quv_hal_candump quv_hal_posix quv_hal_faults)
 
 add_executable(test_socketcan_port test_socketcan_port.cpp)
 target_link_libraries(test_socketcan_port PRIVATE quv_hal_socketcan GTest::gtest_main)

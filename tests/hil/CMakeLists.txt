@@ -13,7 +13,7 @@ set_tests_properties(hil.helix_lockstep PROPERTIES LABELS hil TIMEOUT 1300)
 
 # The same app and plant node over the in-process loopback bus (no kernel CAN needed).
 quv_test(test_bus_in_the_loop closed-loop test_bus_in_the_loop.cpp)
-target_link_libraries(test_bus_in_the_loop PRIVATE quv_fw_app quv_sim_node quv_hal_loopback)
+target_link_libraries(test_bus_in_the_loop PRIVATE quv_fw_app quv_sim_node quv_hal_loopback quv_hal_posix)
 
 # Real time: setpoints streamed from a CSV, then the setpoint-hold and navigation failsafes.
 add_test(NAME hil.realtime_setpoints_and_failsafes

@@ -315,5 +315,76 @@ TEST_F(PlantNodeTest, NodeStatusUptimeCountsFromTheFirstOne) {
 
 TEST_F(PlantNodeTest, NodeIdIsTheConfiguredOne) { EXPECT_EQ(node_.node().node_id(), kPlantId); }
 
+// ---------------------------------------------------------------- fault injection
+
+TEST_F(PlantNodeTest, ASilentEscSendsNoStatusAndErrorsRiseWhereAsked) {
+  node_.set_esc_report(1, EscReport::kSilent);
+  node_.set_esc_report(3, EscReport::kErrorsRising, 7);
+  for (int k = 1; k <= 3; ++k) {
+    node_.publish_esc_status();
+    const std::vector<EscStatus> s = esc_statuses(received());
+    ASSERT_EQ(s.size(), 3u);
+    EXPECT_EQ(s[0].esc_index, 0);
+    EXPECT_EQ(s[1].esc_index, 2);
+    EXPECT_EQ(s[2].esc_index, 3);
+    EXPECT_EQ(s[0].error_count, 0u);
+    EXPECT_EQ(s[2].error_count, 7u * k);
+  }
+  node_.set_esc_report(1, EscReport::kTruthful);
+  node_.set_esc_report(9, EscReport::kSilent);  // no such ESC: ignored
+  node_.publish_esc_status();
+  EXPECT_EQ(esc_statuses(received()).size(), 4u);
+}
+
+TEST_F(PlantNodeTest, EscErrorsCountTheCommandTimeouts) {
+  // A vehicle whose ESCs time out (the fixture's hold their commands).
+  ActuatedPlant v(plant_, ActuatorKind::Thrusters, SimParams{}.actuator_limit, t200_thrusters(), {}, 0.05);
+  hal::LoopbackPort& port = bus_.attach();
+  PlantNode n(port, PlantNodeConfig{kPlantId, kFcId}, v);
+  const int16_t raw[4] = {100, 100, 100, 100};
+  for (int gap = 0; gap < 2; ++gap) {
+    v.command_raw(raw);
+    for (int k = 0; k < 100; ++k) v.step(0.001);  // 0.1 s without a command: one timeout
+  }
+  n.publish_esc_status();
+  const std::vector<EscStatus> s = esc_statuses(received());
+  ASSERT_EQ(s.size(), 4u);
+  for (const EscStatus& e : s) EXPECT_EQ(e.error_count, 2u);
+}
+
+TEST_F(PlantNodeNavTest, NavNoiseHasItsSpreadAndOutliersTheirRate) {
+  NavNoise noise;
+  noise.position_m = 0.01;
+  noise.attitude_rad = 0.002;
+  noise.outlier_probability = 0.02;
+  noise.outlier_m = 5.0;
+  noise.seed = 11;
+  node_.set_nav_noise(noise);
+  const int n = 4000;
+  double sum2 = 0, att2 = 0;
+  int outliers = 0, inliers = 0;
+  for (int k = 0; k < n; ++k) {
+    node_.publish_nav(uint64_t(k) * 10000);
+    NavigationState m;
+    const std::vector<RxTransfer> got = received();
+    ASSERT_EQ(got.size(), 1u);
+    ASSERT_TRUE(decode_transfer(got[0], m));
+    const double dx = m.xi - kX0.xi;
+    if (std::fabs(dx) > 1.0) {
+      ++outliers;
+      EXPECT_NEAR(std::fabs(dx), 5.0, 0.1);
+      EXPECT_NEAR(std::fabs(m.eta - kX0.eta), 5.0, 0.1) << "every axis jumps";
+      continue;
+    }
+    ++inliers;
+    sum2 += dx * dx;
+    att2 += (m.phi - kX0.phi) * (m.phi - kX0.phi);
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / inliers), 0.01, 0.01 * 5 / std::sqrt(2.0 * inliers));
+  EXPECT_NEAR(std::sqrt(att2 / inliers), 0.002, 0.002 * 5 / std::sqrt(2.0 * inliers) + 1e-8);
+  const double sd = std::sqrt(n * 0.02 * 0.98);
+  EXPECT_NEAR(outliers, n * 0.02, 5 * sd);
+}
+
 }  // namespace
 }  // namespace quv::sim

@@ -309,5 +309,31 @@ TEST(Thrusters, NoTimeoutBeforeACommandWithTheTimeoutOffOrAtTheLoopRate) {
   for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) EXPECT_EQ(Thrusters(p, bad).command_timeout_s(), 0.0);
 }
 
+// Motor faults (fault injection): a stopped motor spins down on its lag whatever it is told; a
+// stuck one holds its speed; kNone gives it back to its commands.
+TEST(Thrusters, MotorFaultsStopOrHoldAMotor) {
+  const P p = t200_thrusters();
+  Thrusters th(p, kNoCommandTimeout);
+  command_all(th, 8191, 8191, 8191, 8191);
+  for (int k = 0; k < 1000; ++k) th.step(0.001);
+  th.set_motor_fault(1, MotorFault::kStopped);
+  th.set_motor_fault(2, MotorFault::kStuck, 100.0);
+  EXPECT_EQ(th.speed(2), 100.0) << "at once";
+  th.step(p.tau_m);
+  EXPECT_NEAR(th.speed(1), p.omega_max * std::exp(-1.0), 1e-5) << "one time constant of spin-down";
+  for (int k = 0; k < 2000; ++k) th.step(0.001);
+  EXPECT_NEAR(th.speed(1), 0.0, 1e-9);
+  EXPECT_EQ(th.speed(2), 100.0);
+  EXPECT_NEAR(th.speed(0), p.omega_max, 1e-6);
+  EXPECT_NEAR(th.speed(3), p.omega_max, 1e-6);
+  EXPECT_EQ(th.motor_fault(1), MotorFault::kStopped);
+  th.set_motor_fault(2, MotorFault::kStuck, 1e9);
+  EXPECT_EQ(th.speed(2), p.omega_max) << "clamped";
+  th.set_motor_fault(1, MotorFault::kNone);
+  for (int k = 0; k < 2000; ++k) th.step(0.001);
+  EXPECT_NEAR(th.speed(1), p.omega_max, 1e-6) << "follows its command again";
+  th.set_motor_fault(7, MotorFault::kStopped);  // no such motor: ignored
+}
+
 }  // namespace
 }  // namespace quv::sim

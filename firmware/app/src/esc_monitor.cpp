@@ -1,6 +1,9 @@
 #include "quv/fw/esc_monitor.hpp"
 
+#include <cmath>
+
 #include "quv/control/allocation.hpp"
+#include "quv/fw/time_units.hpp"
 
 namespace quv::fw {
 
@@ -42,7 +45,43 @@ void EscMonitor::update_quiet_until() {
 EscMonitor::EscMonitor(const EscLimits& limits, const ThrusterParams<Scalar>& thrusters)
     : limits_(limits), thrusters_(thrusters) {}
 
-void EscMonitor::on_status(const dronecan::EscStatus& m, const int16_t (&commanded_raw)[kEscs], uint64_t now_us) {
+Scalar EscMonitor::lag_decay(uint64_t dt_us) const {
+  if (!(thrusters_.tau_m > Scalar(0))) return Scalar(0);  // an ideal motor: at its command at once
+  if (dt_us != decay_dt_us_) {
+    decay_dt_us_ = dt_us;
+    decay_ = std::exp(-seconds_from_us(dt_us) / thrusters_.tau_m);
+  }
+  return decay_;
+}
+
+Scalar EscMonitor::expected_steps(int i, uint64_t now_us) const {
+  const Scalar d = lag_decay(now_us > command_us_ ? now_us - command_us_ : 0);
+  const Scalar target = static_cast<Scalar>(target_[i]);
+  return target + (start_[i] - target) * d;
+}
+
+Scalar EscMonitor::expected_speed(int i, uint64_t now_us) const {
+  if (!commanded_) return Scalar(0);
+  const Scalar steps = expected_steps(i, now_us);
+  const Scalar limit = static_cast<Scalar>(thrusters_.raw_max);  // as an ESC clamps its input
+  const Scalar clamped = steps > limit ? limit : (steps < -limit ? -limit : steps);
+  return clamped * thrusters_.raw_step();
+}
+
+void EscMonitor::on_command(const int16_t (&raw)[kEscs], uint64_t now_us) {
+  // One decay for the four (the same interval), then each motor's speed at now_us, which the
+  // new command starts from.
+  const Scalar d = commanded_ ? lag_decay(now_us > command_us_ ? now_us - command_us_ : 0) : Scalar(0);
+  for (int i = 0; i < kEscs; ++i) {
+    const Scalar target = static_cast<Scalar>(target_[i]);
+    start_[i] = target + (start_[i] - target) * d;
+    target_[i] = raw[i];
+  }
+  command_us_ = now_us;
+  commanded_ = true;
+}
+
+void EscMonitor::on_status(const dronecan::EscStatus& m, uint64_t now_us) {
   Esc& e = esc_[m.esc_index];
   e.seen = true;
   e.last_us = now_us;
@@ -55,10 +94,9 @@ void EscMonitor::on_status(const dronecan::EscStatus& m, const int16_t (&command
     e.window_open = true;
   }
   e.errors = m.error_count;
-  // Speed against the command: both signed, in rad/s.
+  // Speed against what the motor should be turning: both signed, in rad/s.
   const Scalar reported = static_cast<Scalar>(m.rpm) * kRadPerSecPerRpm;
-  const Scalar commanded = raw_to_omega(thrusters_, commanded_raw[m.esc_index]);
-  const Scalar deviation = magnitude(reported - commanded);
+  const Scalar deviation = magnitude(reported - expected_speed(m.esc_index, now_us));
   if (deviation > limits_.speed_tolerance * thrusters_.omega_max) {
     if (!e.deviating) e.deviating_since_us = now_us;
     e.deviating = true;

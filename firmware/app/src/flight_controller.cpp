@@ -65,9 +65,7 @@ bool is_armed(FlightMode m) { return m == FlightMode::Hold || m == FlightMode::T
 FlightController::FlightController(const FcConfig& cfg)
     : cfg_(cfg), law_(cfg.controller, cfg.gains), escs_(cfg.escs, cfg.thrusters), peers_(cfg.peer_offline_timeout_us) {}
 
-void FlightController::on_esc_status(const dronecan::EscStatus& m, uint64_t now_us) {
-  escs_.on_status(m, last_output_.raw, now_us);  // against what was sent last
-}
+void FlightController::on_esc_status(const dronecan::EscStatus& m, uint64_t now_us) { escs_.on_status(m, now_us); }
 
 bool FlightController::on_peer_status(uint8_t source, const dronecan::NodeStatus& m, uint64_t now_us) {
   return peers_.on_status(source, m, now_us);
@@ -316,6 +314,7 @@ StepOutput FlightController::step(uint64_t now_us) {
   if (!is_armed(mode_)) {
     stepped_ = false;
     last_output_ = StepOutput{};
+    escs_.on_command(last_output_.raw, now_us);
     return last_output_;
   }
   // A repeated time (lockstep with simulated time standing still) repeats the last command.
@@ -344,6 +343,7 @@ StepOutput FlightController::step(uint64_t now_us) {
       if (a.saturated()) ++counters_.allocation_saturated_steps;
     }
   }
+  escs_.on_command(out.raw, now_us);
   last_step_us_ = now_us;
   stepped_ = true;
   return out;

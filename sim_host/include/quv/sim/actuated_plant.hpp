@@ -37,6 +37,8 @@ class ActuatedPlant {
   NavState<double> nav() const { return state_.nav(); }
   const PlantState& state() const { return state_; }
   const Thrusters& thrusters() const { return thrusters_; }
+  /// Fault injection: motor i stops or sticks (Thrusters::set_motor_fault).
+  void set_motor_fault(int i, MotorFault f, double stuck_speed = 0.0) { thrusters_.set_motor_fault(i, f, stuck_speed); }
   ActuatorKind kind() const { return kind_; }
 
  private:

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "quv/hal/dronecan_node.hpp"
+#include "quv/hal/seeded_random.hpp"
 #include "quv/sim/actuated_plant.hpp"
 
 namespace quv::sim {
@@ -26,6 +27,26 @@ struct PlantNodeCounters {
   uint32_t undecodable = 0;
 };
 
+/// Navigation errors the plant node's sensor adds (fault injection; none by default): white noise
+/// of these standard deviations, and outliers, samples whose position jumps by outlier_m on
+/// every axis (sign drawn per axis).
+struct NavNoise {
+  double position_m = 0.0;
+  double attitude_rad = 0.0;
+  double velocity_m_s = 0.0;
+  double rate_rad_s = 0.0;
+  double outlier_probability = 0.0;
+  double outlier_m = 0.0;
+  uint64_t seed = 1;
+};
+
+/// What one ESC puts in its uavcan.equipment.esc.Status.
+enum class EscReport : uint8_t {
+  kTruthful,      // its speed, and as errors the command timeouts it has seen
+  kSilent,        // no Status at all (an ESC gone from the bus)
+  kErrorsRising,  // its error_count rises by errors_per_report each report
+};
+
 class PlantNode {
  public:
   PlantNode(hal::CanPort& port, const PlantNodeConfig& cfg, ActuatedPlant& vehicle);
@@ -36,6 +57,10 @@ class PlantNode {
   void publish_nav(uint64_t stamp_us);
   void publish_esc_status();
   void publish_node_status(uint64_t now_us);
+
+  // Fault injection (tests/faults). Motor faults are the plant's: ActuatedPlant::set_motor_fault.
+  void set_nav_noise(const NavNoise& noise);
+  void set_esc_report(int esc, EscReport report, uint32_t errors_per_report = 0);
 
   /// What the flight controller last said it was doing; -1 before its first NodeStatus.
   int fc_mode() const { return fc_mode_; }
@@ -48,6 +73,11 @@ class PlantNode {
   ActuatedPlant& vehicle_;
   PlantNodeCounters counters_{};
   int fc_mode_ = -1;
+  NavNoise noise_{};
+  hal::SeededRandom random_{1};
+  EscReport report_[4] = {};
+  uint32_t errors_per_report_[4] = {};
+  uint32_t injected_errors_[4] = {};
   uint64_t boot_us_ = 0;
   bool booted_ = false;
 };

@@ -23,6 +23,13 @@ inline constexpr double kEscCommandTimeout_s = 0.05;
 /// A command timeout of zero: the commands are held forever (for studying the motor lag alone).
 inline constexpr double kNoCommandTimeout = 0.0;
 
+/// A motor that no longer does what its ESC is told (fault injection, tests/faults).
+enum class MotorFault : uint8_t {
+  kNone,
+  kStopped,  // lost power or its ESC: spins down on its lag and stays at rest
+  kStuck,    // holds a speed whatever the command (a seized controller, a fouled propeller)
+};
+
 class Thrusters {
  public:
   static constexpr int kCount = 4;
@@ -37,8 +44,12 @@ class Thrusters {
   /// inside the step takes effect at its instant: the motors follow the command up to it and zero
   /// after it.
   void step(double dt_s);
-  /// Speeds and commands back to zero.
+  /// Speeds and commands back to zero (motor faults stay).
   void reset();
+  /// From now on motor i ignores its commands: kStopped spins it down, kStuck holds it at
+  /// stuck_speed (rad/s, clamped to ±omega_max); kNone lets it follow them again.
+  void set_motor_fault(int i, MotorFault f, double stuck_speed = 0.0);
+  MotorFault motor_fault(int i) const { return fault_[i]; }
 
   /// U1, U2, U3 of the current speeds.
   Wrench<double> wrench() const { return forward().U; }
@@ -69,6 +80,8 @@ class Thrusters {
   int16_t raw_[kCount]{};
   double command_[kCount]{};
   double omega_[kCount]{};
+  MotorFault fault_[kCount]{};
+  double stuck_[kCount]{};
 };
 
 /// Worst-case |ΔT| of one propeller at speed omega when its command is off by at most half a

@@ -3,8 +3,11 @@
 // against the commands the flight controller sent (PX4's ESC checks, ArduSub's thruster failsafe):
 //   * silent:  an ESC that has reported since boot sends nothing for status_timeout_us;
 //   * errors:  its error_count rises by more than max_new_errors within error_window_us;
-//   * speed:   its reported speed stays further than speed_tolerance * omega_max from the speed
-//              commanded for longer than speed_fault_us (a stuck, blocked or lost propeller).
+//   * speed:   its reported speed stays further than speed_tolerance * omega_max from the speed it
+//              should have for longer than speed_fault_us (a stuck, blocked or lost propeller).
+//              The speed it should have is its commands through the motor's first-order lag
+//              (thrusters.tau_m): against the last command alone, a law that chatters (NITSMC on
+//              noisy navigation) keeps every motor "far from its command" and trips a healthy set.
 // An ESC that has never reported is not judged silent: it is "not seen", shown apart, since a
 // bus without ESC Status (an ESC that does not send it) would otherwise never arm.
 #include <cstdint>
@@ -32,9 +35,14 @@ class EscMonitor {
 
   EscMonitor(const EscLimits& limits, const ThrusterParams<Scalar>& thrusters);
 
+  /// The RawCommand sent at now_us (every period, zeros too): each motor's expected speed heads
+  /// for it from here on the motor's lag.
+  void on_command(const int16_t (&raw)[kEscs], uint64_t now_us);
   /// A report of ESC m.esc_index (the caller has checked its sender and that the index is < 4),
-  /// compared with the RawCommand last sent to it.
-  void on_status(const dronecan::EscStatus& m, const int16_t (&commanded_raw)[kEscs], uint64_t now_us);
+  /// compared with the speed that ESC should have at now_us.
+  void on_status(const dronecan::EscStatus& m, uint64_t now_us);
+  /// What motor i should be turning at now_us, rad/s (0 before the first command).
+  Scalar expected_speed(int i, uint64_t now_us) const;
 
   /// The first fault at now_us, or none. Speed and error faults count from the last restart().
   /// Inline to its first comparison: the control step asks every period.
@@ -61,11 +69,22 @@ class EscMonitor {
     uint32_t deviation_rpm = 0;
   };
   EscFault scan(uint64_t now_us) const;
+  Scalar lag_decay(uint64_t dt_us) const;
   void update_quiet_until();
   EscLimits limits_;
   ThrusterParams<Scalar> thrusters_;
   Esc esc_[kEscs];
   uint64_t quiet_until_us_ = UINT64_MAX;  // check() finds nothing up to this time
+  // The motors' expected speeds, in RawCommand steps (scaled to rad/s only when a report is
+  // judged, 40 times a second, not in every period): target_ from command_us_ on, from start_.
+  int16_t target_[kEscs] = {};
+  Scalar start_[kEscs] = {};
+  Scalar expected_steps(int i, uint64_t now_us) const;
+  uint64_t command_us_ = 0;
+  bool commanded_ = false;
+  // e^(-dt/tau) of the last interval: the control period is fixed, so one exp for the flight.
+  mutable uint64_t decay_dt_us_ = UINT64_MAX;
+  mutable Scalar decay_ = Scalar(0);
 };
 
 }  // namespace quv::fw
