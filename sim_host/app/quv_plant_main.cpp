@@ -67,7 +67,19 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "write trajectory.csv and summary.json here");
   app.add_option("--log", log_path, "write the bus traffic to FILE in candump log format");
   app.add_option("--params", params_file, "parameter file (its plant and thrusters)");
+  std::string esc_dropout;
+  app.add_option("--esc-dropout", esc_dropout,
+                 "fault injection: ESC@SECONDS, that ESC (0-3) drops out at that simulated time (its motor stops, "
+                 "it sends no more Status)");
   CLI11_PARSE(app, argc, argv);
+  int dropout_esc = -1;
+  double dropout_at_s = 0.0;
+  if (!esc_dropout.empty()) {
+    char rest = 0;
+    if (std::sscanf(esc_dropout.c_str(), "%d@%lf%c", &dropout_esc, &dropout_at_s, &rest) != 2 || dropout_esc < 0 ||
+        dropout_esc > 3 || !std::isfinite(dropout_at_s) || dropout_at_s < 0)
+      return fail(2, "--esc-dropout wants ESC@SECONDS with ESC 0-3 and a time >= 0, e.g. 2@10 (got '" + esc_dropout + "')");
+  }
 
   const auto scenario = parse_scenario(scenario_name);
   if (!scenario) return fail(2, "unknown scenario '" + scenario_name + "' (expected helix, aggressive or depth)");
@@ -150,6 +162,11 @@ int main(int argc, char** argv) {
     if (!lockstep) {  // real time: wait for this period's start on the wall clock
       hal::sleep_until_us(wall_start + t_us);
       node.poll(wall.now_us());
+    }
+    if (dropout_esc >= 0 && t_us == uint64_t(std::llround(dropout_at_s * 1e6 / nav_period_us)) * nav_period_us) {
+      vehicle.set_motor_fault(dropout_esc, MotorFault::kStopped);
+      node.set_esc_report(dropout_esc, EscReport::kSilent);
+      std::fprintf(stderr, "quv-plant: t=%.3f s: ESC %d drops out (fault injection)\n", t_us * 1e-6, dropout_esc);
     }
     node.publish_nav(t_us);
     if (t_us >= next_esc_us) {

@@ -23,3 +23,13 @@ add_test(NAME hil.realtime_setpoints_and_failsafes
                  -- sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_realtime.sh ${CMAKE_BINARY_DIR}/bin
                     ${CMAKE_CURRENT_SOURCE_DIR}/setpoints_ascent.csv)
 set_tests_properties(hil.realtime_setpoints_and_failsafes PROPERTIES LABELS hil TIMEOUT 360)
+
+# Faults over real SocketCAN (the loopback versions with figures are tests/faults): an ESC that
+# drops out mid-flight, and a node flooding the bus.
+add_test(NAME hil.faults_esc_dropout_and_flood
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/vcan-vm.sh --timeout 300
+                 --copy ${CMAKE_BINARY_DIR}/bin/quv-plant --copy ${CMAKE_BINARY_DIR}/bin/quv-fc
+                 --copy ${CMAKE_BINARY_DIR}/bin/quv-cmd --copy ${CMAKE_BINARY_DIR}/bin/quv-can-flood
+                 --copy ${CMAKE_CURRENT_SOURCE_DIR}
+                 -- sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_faults.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(hil.faults_esc_dropout_and_flood PROPERTIES LABELS "hil;faults" TIMEOUT 360)
