@@ -15,7 +15,7 @@ target_include_directories(quv_sim PUBLIC include)
 target_link_libraries(quv_sim PUBLIC quv_control Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 add_executable(quv-sim app/quv_sim_main.cpp app/plots.cpp)
-target_link_libraries(quv-sim PRIVATE quv_sim CLI11::CLI11)
+target_link_libraries(quv-sim PRIVATE quv_sim quv_cli_support)
 target_compile_definitions(quv-sim PRIVATE QUV_PLOT_DIR="${PROJECT_SOURCE_DIR}/tools/plot")
 
 # The plant as a bus node (host-in-the-loop).
@@ -23,4 +23,4 @@ add_library(quv_sim_node STATIC src/plant_node.cpp)
 target_link_libraries(quv_sim_node PUBLIC quv_sim quv_hal_node quv_hal_faults)
 
 add_executable(quv-plant app/quv_plant_main.cpp)
-target_link_libraries(quv-plant PRIVATE quv_sim_node quv_hal_host_port quv_hal_candump quv_hal_posix CLI11::CLI11)
+target_link_libraries(quv-plant PRIVATE quv_sim_node quv_hal_host_port quv_hal_candump quv_hal_posix quv_cli_support)

@@ -2,6 +2,8 @@
 // adapter (hal/host_port). The same app code (firmware/app) runs on the MCU; this file only
 // supplies the port, the clock and the loop.
 #include <CLI/CLI.hpp>
+
+#include "quv/cli/cli_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -50,19 +52,17 @@ int main(int argc, char** argv) {
   app.add_option("--esc-node", esc_node, "node whose ESC Status is used")->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--commander", commanders, "node(s) allowed to send setpoints and commands (up to 4)")
       ->check(CLI::Range(1, 127))->capture_default_str();
-  app.add_option("--rate", rate_hz, "control loop rate, Hz")->check(CLI::Range(1.0, 2000.0))->capture_default_str();
+  app.add_option("--rate", rate_hz, "control loop rate, Hz")->check(cli::finite_range(1.0, 2000.0))->capture_default_str();
   app.add_flag("--lockstep", lockstep, "step once per navigation state, with its timestamp as the time");
   app.add_option("--lockstep-timeout", lockstep_timeout_s, "lockstep: give up after this long without a navigation state, s")
-      ->capture_default_str();
-  app.add_option("--duration", duration_s, "exit after this much node time, s (0: run until SIGINT)")->capture_default_str();
+      ->check(cli::positive_finite())->capture_default_str();
+  app.add_option("--duration", duration_s, "exit after this much node time, s (0: run until SIGINT)")
+      ->check(cli::non_negative_finite())->capture_default_str();
   app.add_option("--log", log_path, "write the bus traffic to FILE in candump log format");
   app.add_option("--status-every", status_every_s, "print a status line every S wall seconds (0: only at exit)")
-      ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  if (commanders.size() > 4) {
-    std::fprintf(stderr, "quv-fc: error: at most 4 --commander nodes\n");
-    return 2;
-  }
+      ->check(cli::non_negative_finite())->capture_default_str();
+  if (const int rc = cli::parse(app, argc, argv, "quv-fc"); rc >= 0) return rc;
+  if (commanders.size() > 4) return cli::bad_usage("quv-fc", "at most 4 --commander nodes");
 
   const std::unique_ptr<hal::HostCanPort> can = hal::open_can_port(iface);
   if (!can->ok()) {

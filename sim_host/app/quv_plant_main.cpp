@@ -6,6 +6,8 @@
 // period only after the flight controller has answered the last navigation state with an ESC
 // command, so a run is deterministic and as fast as the bus allows.
 #include <CLI/CLI.hpp>
+
+#include "quv/cli/cli_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -54,16 +56,19 @@ int main(int argc, char** argv) {
   app.add_option("--fc-node", fc_node, "the flight controller's node ID")->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--scenario", scenario_name, "helix | aggressive | depth: the initial state, and the reference the log compares with")
       ->capture_default_str();
-  app.add_option("--dt", dt_s, "plant integration step, s")->capture_default_str();
-  app.add_option("--nav-hz", nav_hz, "navigation state rate, Hz (a whole number of plant steps)")->capture_default_str();
-  app.add_option("--esc-status-hz", esc_status_hz, "ESC Status rate per ESC, Hz")->capture_default_str();
-  app.add_option("--esc-timeout", esc_timeout_s, "the ESCs stop after this long without a RawCommand, s (0: never)")
+  app.add_option("--dt", dt_s, "plant integration step, s")->check(cli::positive_finite())->capture_default_str();
+  app.add_option("--nav-hz", nav_hz, "navigation state rate, Hz (a whole number of plant steps)")
+      ->check(cli::positive_finite())->capture_default_str();
+  app.add_option("--esc-status-hz", esc_status_hz, "ESC Status rate per ESC, Hz")->check(cli::positive_finite())
       ->capture_default_str();
-  app.add_option("--duration", duration_s, "simulated time to run, s (0: until SIGINT)")->capture_default_str();
+  app.add_option("--esc-timeout", esc_timeout_s, "the ESCs stop after this long without a RawCommand, s (0: never)")
+      ->check(cli::non_negative_finite())->capture_default_str();
+  app.add_option("--duration", duration_s, "simulated time to run, s (0: until SIGINT)")
+      ->check(cli::non_negative_finite())->capture_default_str();
   app.add_flag("--lockstep", lockstep, "advance simulated time only after each ESC answer");
   app.add_flag("--start-on-arm", start_on_arm, "hold the vehicle and time at 0 until the flight controller reports armed");
   app.add_option("--answer-timeout", answer_timeout_s, "lockstep: give up when an answer takes longer than this, wall s")
-      ->capture_default_str();
+      ->check(cli::positive_finite())->capture_default_str();
   app.add_option("--out", out_dir, "write trajectory.csv and summary.json here");
   app.add_option("--log", log_path, "write the bus traffic to FILE in candump log format");
   app.add_option("--params", params_file, "parameter file (its plant and thrusters)");
@@ -71,7 +76,7 @@ int main(int argc, char** argv) {
   app.add_option("--esc-dropout", esc_dropout,
                  "fault injection: ESC@SECONDS, that ESC (0-3) drops out at that simulated time (its motor stops, "
                  "it sends no more Status)");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = cli::parse(app, argc, argv, "quv-plant"); rc >= 0) return rc;
   int dropout_esc = -1;
   double dropout_at_s = 0.0;
   if (!esc_dropout.empty()) {
@@ -96,6 +101,12 @@ int main(int argc, char** argv) {
   if (!params_file.empty())
     if (std::string err = load_params_file(params_file, params); !err.empty()) return fail(2, err);
 
+  // The output folder first: a run must not end in an error it could have told at the start.
+  if (!out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec || !std::filesystem::is_directory(out_dir)) return fail(1, "cannot create the output folder " + out_dir);
+  }
   const std::unique_ptr<hal::HostCanPort> can = hal::open_can_port(iface);
   if (!can->ok()) return fail(1, can->error());
   hal::MonotonicClock wall;
@@ -206,8 +217,6 @@ int main(int argc, char** argv) {
                t_us * 1e-6, node.counters().esc_commands, node.counters().esc_commands_rejected,
                vehicle.thrusters().command_timeouts(), node.node().rx_stats().total_rejected(), node.fc_mode());
   if (!out_dir.empty() && !run.samples.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(out_dir, ec);
     cfg.duration_s = run.samples.back().t_s;
     if (std::string err = write_trajectory_csv(out_dir + "/trajectory.csv", run); !err.empty()) return fail(1, err);
     nlohmann::json doc = summary_to_json(cfg, summarize(cfg.scenario, run));

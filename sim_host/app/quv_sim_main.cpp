@@ -1,6 +1,9 @@
 // quv-sim: the scenario runner. Runs the paper's scenarios in one process (plant + controller),
 // compares the two inner loops, and replays recorded inputs open-loop.
 #include <CLI/CLI.hpp>
+
+#include "quv/cli/cli_support.hpp"
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -89,11 +92,27 @@ std::string write_text(const std::string& path, const std::string& text) {
 // One closed-loop run into `dir`: trajectory.csv, summary.json and (unless disabled) the plots.
 int run_into(const RunConfig& cfg, const SimParams& params, const std::string& dir, bool plots, nlohmann::json* summary) {
   if (std::string err = make_dir(dir); !err.empty()) return fail(kExitRunError, err);
-  const RunResult run = run_closed_loop(cfg, params);
+  // A line now and then on a run that takes more than a few seconds of wall time.
+  const auto started = std::chrono::steady_clock::now();
+  auto last_line = started;
+  const RunResult run = run_closed_loop(cfg, params, [&](double t_s) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - started < std::chrono::seconds(3) || now - last_line < std::chrono::seconds(5)) return;
+    last_line = now;
+    std::fprintf(stderr, "quv-sim: %s: t = %.0f of %.0f s (%.0f %%)\n", dir.c_str(), t_s, cfg.duration_s,
+                 100.0 * t_s / cfg.duration_s);
+  });
   const nlohmann::json doc = summary_to_json(cfg, summarize(cfg.scenario, run));
   if (std::string err = write_trajectory_csv(dir + "/trajectory.csv", run); !err.empty()) return fail(kExitRunError, err);
   if (std::string err = write_json(dir + "/summary.json", doc); !err.empty()) return fail(kExitRunError, err);
   if (summary) *summary = doc;
+  if (run.diverged()) {
+    char when[32];
+    std::snprintf(when, sizeof when, "%.3f", run.diverged_at_s);
+    return fail(kExitRunError, std::string("the run diverged at t = ") + when +
+                                   " s (the vehicle's state is no longer finite or physical; check the parameters); " + dir +
+                                   "/trajectory.csv holds it up to there");
+  }
   if (run.rejected_steps > 0)
     std::cerr << "quv-sim: warning: the controller rejected " << run.rejected_steps
               << " control steps (zero output); see the flags column of trajectory.csv\n";
@@ -123,7 +142,8 @@ int compare_into(RunConfig cfg, const SimParams& params, const std::string& dir,
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{"quv-sim: closed-loop simulation of the quadrotor underwater vehicle (NITSMC and BSC)"};
   app.require_subcommand(1);
 
@@ -219,12 +239,30 @@ int main(int argc, char** argv) {
   if (std::string err = parse_initial_state(x0_text, x0); !err.empty()) return fail(kExitBadInput, err);
   std::vector<InputRow> rows;
   if (std::string err = read_input_csv(inputs, rows); !err.empty()) return fail(kExitBadInput, err);
-  if ((rows.back().t_s - rows.front().t_s) / replay_dt > 2e9) return fail(kExitBadInput, "the inputs span too many steps of dt");
+  const double replay_samples = (rows.back().t_s - rows.front().t_s) / replay_dt + 1.0;
+  if (!(replay_samples <= kMaxRunSamples)) {
+    char need[96];
+    std::snprintf(need, sizeof need, "%.3g samples (%.3g GiB)", replay_samples,
+                  replay_samples * double(sizeof(ReplaySample)) / double(1u << 30));
+    return fail(kExitBadInput, std::string("the inputs span ") + need + " at this dt; at most " +
+                                   std::to_string(long(kMaxRunSamples)) + ": a larger --dt or a shorter file");
+  }
   if (std::string err = make_dir(replay_out); !err.empty()) return fail(kExitRunError, err);
   const Plant plant(params.plant, /*hold_yaw=*/true);
   const std::string path = replay_out + "/trajectory.csv";
-  if (std::string err = write_replay_csv(path, replay_inputs(plant, x0, rows, replay_dt)); !err.empty())
-    return fail(kExitRunError, err);
+  const std::vector<ReplaySample> samples = replay_inputs(plant, x0, rows, replay_dt);
+  if (std::string err = write_replay_csv(path, samples); !err.empty()) return fail(kExitRunError, err);
+  if (samples.size() < size_t(std::floor(replay_samples - 1.0 + 1e-9)) + 1) {
+    char when[32];
+    std::snprintf(when, sizeof when, "%.3f", samples.empty() ? rows.front().t_s : samples.back().t_s + replay_dt);
+    return fail(kExitRunError, std::string("the replay diverged at t = ") + when +
+                                   " s (the vehicle's state is no longer finite or physical; check the inputs); " + path +
+                                   " holds it up to there");
+  }
   std::cout << "wrote " << path << "\n";
   return 0;
 }
+}  // namespace
+
+// What it printed must have reached standard output (a full disk, a closed pipe: status 1).
+int main(int argc, char** argv) { return quv::cli::finish(run(argc, argv), "quv-sim"); }

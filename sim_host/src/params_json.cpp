@@ -1,6 +1,7 @@
 #include "quv/sim/params_json.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -185,6 +186,8 @@ std::string apply_params(const json& doc, SimParams& out) {
 }
 
 std::string load_params_file(const std::string& path, SimParams& params) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return "parameter file " + path + " is a directory";
   std::ifstream in(path);
   if (!in) return "cannot open parameter file " + path;
   json doc;
@@ -192,6 +195,10 @@ std::string load_params_file(const std::string& path, SimParams& params) {
     doc = json::parse(in, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
   } catch (const json::parse_error& e) {
     return "parameter file " + path + " is not valid JSON: " + e.what();
+  } catch (const json::exception& e) {  // a number beyond double's range (1e400), among others
+    return "parameter file " + path + " cannot be read as numbers: " + e.what();
+  } catch (const std::exception& e) {  // the stream itself failed
+    return "cannot read parameter file " + path + ": " + e.what();
   }
   std::string err = apply_params(doc, params);
   return err.empty() ? "" : "parameter file " + path + ": " + err;

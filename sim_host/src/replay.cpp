@@ -1,5 +1,7 @@
 #include "quv/sim/replay.hpp"
 
+#include "quv/sim/simulation.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +44,7 @@ std::vector<ReplaySample> replay_inputs(const Plant& plant, const NavState<doubl
   for (long k = 0; k <= n; ++k) {
     const double t = t0 + k * dt_s;
     while (row + 1 < rows.size() && rows[row + 1].t_s <= t + 1e-12) ++row;  // zero-order hold
+    if (!physical_state(state.nav())) break;  // diverged: the samples so far are all that mean anything
     out.push_back({t, state.nav(), rows[row].U});
     if (k == n) break;
     const Vec6 tau = wrench_to_tau(rows[row].U);

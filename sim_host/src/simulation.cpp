@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <variant>
 
@@ -48,6 +49,10 @@ std::string validate(const RunConfig& c) {
         << " plant steps";
   else if (c.duration_s * c.control_hz < 1.0)
     why << "duration " << c.duration_s << " s is shorter than one control period";
+  else if (c.duration_s * c.control_hz + 1.0 > kMaxRunSamples)
+    why << "the run would keep " << std::llround(c.duration_s * c.control_hz + 1.0) << " samples ("
+        << std::setprecision(3) << (c.duration_s * c.control_hz + 1.0) * sizeof(Sample) / double(1u << 30)
+        << " GiB); at most " << kMaxRunSamples << ": shorten the duration or lower the control rate";
   else if (!(c.esc_command_timeout_s >= 0) || !std::isfinite(c.esc_command_timeout_s))
     why << "the ESC command timeout must be a number of seconds >= 0 (got " << c.esc_command_timeout_s << ")";
   else if (c.actuators == ActuatorKind::Thrusters && c.esc_command_timeout_s > 0 &&
@@ -58,7 +63,17 @@ std::string validate(const RunConfig& c) {
   return why.str();
 }
 
-RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params) {
+// Finite, and within what any vehicle could do: 10,000 km, 1 km/s, 10,000 rad/s. Beyond that the
+// numbers still compute but mean nothing (a weight of 1e300 N gives ζ = −7.6e293 m in 10 ms).
+bool physical_state(const NavState<double>& x) {
+  const double v[10] = {x.xi, x.eta, x.zeta, x.phi, x.theta, x.u, x.v, x.w, x.p, x.q};
+  const double limit[10] = {1e7, 1e7, 1e7, 1e6, 1e6, 1e3, 1e3, 1e3, 1e4, 1e4};
+  for (int i = 0; i < 10; ++i)
+    if (!(std::fabs(v[i]) <= limit[i])) return false;  // NaN fails too
+  return true;
+}
+
+RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const RunProgress& progress) {
   using Nitsmc = TrackingController<double, NitsmcInnerLoop<double>>;
   using Bsc = TrackingController<double, BacksteppingInnerLoop<double>>;
   std::variant<Nitsmc, Bsc> controller =
@@ -77,6 +92,10 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params) {
   for (long k = 0; k <= n_control; ++k) {
     const double t = k * control_dt;
     const NavState<double> nav = vehicle.nav();
+    if (!physical_state(nav)) {  // nothing after this means anything: stop, and say when
+      result.diverged_at_s = t;
+      break;
+    }
     const TrajectoryPoint<double> ref = desired_trajectory(cfg.scenario, t);
     const ControlOutput<double> out =
         std::visit([&](auto& c) { return c.step(nav, ref, control_dt); }, controller);
@@ -96,6 +115,7 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params) {
     result.samples.push_back(
         {t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, vehicle.wrench(), out.flags});
     if (k == n_control) break;
+    if (progress && k % 1000 == 999) progress(t);
     for (long i = 0; i < per_control; ++i) vehicle.step(cfg.dt_s);
   }
   return result;

@@ -34,6 +34,31 @@ expect_error "not a whole number of plant steps" run --scenario helix --dt 0.003
 expect_error "control rate must be a positive number" run --scenario helix --control-hz 0 --no-plots
 expect_error "plant steps" run --scenario helix --dt 1e-9 --duration 1e6 --no-plots
 expect_error "cannot open parameter file" run --scenario helix --params "$work/missing.json" --no-plots
+expect_error "is a directory" run --scenario helix --params "$work" --no-plots
+printf '{"plant": {"m": 1e400}}' >"$work/huge.json"
+expect_error "cannot be read as numbers" run --scenario helix --params "$work/huge.json" --no-plots
+expect_error "samples (" run --scenario helix --duration 2000 --dt 1e-6 --control-hz 1e6 --no-plots
+expect_error "samples (" run --scenario helix --duration 100000 --no-plots
+printf 't,U1,U2,U3\n0,0,0,0\n19000000,0,0,0\n' >"$work/long_replay.csv"
+expect_error "samples (" replay --inputs "$work/long_replay.csv" --x0 0,0,0,0,0,0,0,0,0,0
+printf '{"plant": {"W": 1e300}}' >"$work/heavy.json"
+err=$("$sim" run --scenario depth --duration 5 --params "$work/heavy.json" --no-plots --out "$work/heavy" 2>&1 >/dev/null)
+rc=$?
+if [ "$rc" -ne 1 ] || ! grep -qF "the run diverged at t = " <<<"$err" || [ ! -s "$work/heavy/trajectory.csv" ]; then
+  echo "FAIL: a diverged run -> rc=$rc, stderr: $err (wanted rc 1, the time, and the trajectory kept)"
+  failures=$((failures + 1))
+else
+  echo "ok: diverged run reported: $err"
+fi
+printf 't,U1,U2,U3\n0,1e300,0,0\n1,1e300,0,0\n' >"$work/huge_u.csv"
+err=$("$sim" replay --inputs "$work/huge_u.csv" --x0 0,0,0,0,0,0,0,0,0,0 --out "$work/huge_u" 2>&1 >/dev/null)
+rc=$?
+if [ "$rc" -ne 1 ] || ! grep -qF "the replay diverged at t = " <<<"$err"; then
+  echo "FAIL: a diverged replay -> rc=$rc, stderr: $err (wanted rc 1 and the time)"
+  failures=$((failures + 1))
+else
+  echo "ok: diverged replay reported: $err"
+fi
 
 printf '{"controller": {"outer": {"k1": 1.0,}}}' >"$work/malformed.json"
 expect_error "is not valid JSON" run --scenario helix --params "$work/malformed.json" --no-plots

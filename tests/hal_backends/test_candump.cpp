@@ -24,7 +24,7 @@ CanFrame ext(uint32_t id, std::vector<uint8_t> bytes) {
   CanFrame f;
   f.id = id;
   f.len = static_cast<uint8_t>(bytes.size());
-  std::memcpy(f.data, bytes.data(), bytes.size());
+  if (!bytes.empty()) std::memcpy(f.data, bytes.data(), bytes.size());  // data() may be null
   return f;
 }
 
@@ -255,6 +255,31 @@ TEST(CandumpStrictParsing, NonHexIdAccepted) {
 // candump -l writes error frames with CAN_ERR_FLAG (0x20000000) in the 8 digits (can-utils
 // lib.c: put_eff_id(buf, can_id & (CAN_ERR_MASK|CAN_ERR_FLAG))), so a real log's error frame
 // comes back as an extended *data* frame whose id does not fit 29 bits.
+TEST(ParseCandump, ErrorFramesRoundTripWithTheirFlag) {
+  CanFrame e = ext(0x00000004, {0x00, 0x04, 0, 0, 0, 0, 0, 0});
+  e.error = true;
+  const std::string line = candump_line(e, 1000000, "can0");
+  EXPECT_EQ(line, "(1.000000) can0 20000004#0004000000000000");
+  CanFrame g;
+  uint64_t t = 0;
+  std::string iface;
+  ASSERT_TRUE(parse_candump_line(line, g, t, iface));
+  EXPECT_TRUE(g.error);
+  EXPECT_EQ(g.id, 0x4u);
+  EXPECT_EQ(candump_line(g, t, iface), line) << "formatting again keeps it an error frame";
+}
+
+TEST(ParseCandump, SecondsBeyondWhatMicrosecondsHoldAreRefused) {
+  CanFrame g;
+  uint64_t t = 0;
+  std::string iface;
+  // 18,446,744,073,709 s is the last whole second that 64-bit microseconds hold.
+  ASSERT_TRUE(parse_candump_line("(18446744073709.000000) can0 123#", g, t, iface));
+  EXPECT_EQ(t, 18446744073709000000ull);
+  EXPECT_FALSE(parse_candump_line("(18446744073710.000000) can0 123#", g, t, iface)) << "it wrapped";
+  EXPECT_FALSE(parse_candump_line("(9999999999999999999.000000) can0 123#", g, t, iface));
+}
+
 TEST(CandumpStrictParsing, ErrorFrameLineReadAsDataFrame) {
   CanFrame f;
   uint64_t t = 0;

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "quv/sim/plant.hpp"
 #include "quv/sim/rk4.hpp"
@@ -172,6 +173,42 @@ TEST(RunClosedLoop, ControllerNamesRoundTrip) {
   }
   ControllerKind out = ControllerKind::Nitsmc;
   EXPECT_FALSE(parse_controller("NITSMC", out));
+}
+
+// A vehicle whose weight is absurd (W = 1e300 N, accepted as a finite parameter) leaves any
+// physical range within a step: the run stops there, says when, and keeps what came before.
+TEST(RunClosedLoop, ADivergedRunStopsAndSaysWhen) {
+  RunConfig cfg;
+  cfg.scenario = ScenarioKind::Depth;
+  cfg.duration_s = 5.0;
+  SimParams p;
+  p.plant.W = 1e300;
+  const RunResult r = run_closed_loop(cfg, p);
+  ASSERT_TRUE(r.diverged());
+  EXPECT_GE(r.diverged_at_s, 0.0);
+  EXPECT_LT(r.diverged_at_s, 5.0);
+  ASSERT_FALSE(r.samples.empty());
+  for (const Sample& s : r.samples) {
+    const double v[10] = {s.nav.xi, s.nav.eta, s.nav.zeta, s.nav.phi, s.nav.theta, s.nav.u, s.nav.v, s.nav.w, s.nav.p, s.nav.q};
+    for (double x : v) EXPECT_LT(std::fabs(x), 1e7) << "t=" << s.t_s << ": only physical samples are kept";
+  }
+  EXPECT_LE(r.samples.back().t_s, r.diverged_at_s);
+  // A sound run does not.
+  const RunResult ok = run_closed_loop(cfg, SimParams{});
+  EXPECT_FALSE(ok.diverged());
+  EXPECT_NEAR(ok.samples.back().t_s, 5.0, 1e-9);
+}
+
+TEST(RunClosedLoop, ProgressIsReportedEveryThousandControlSteps) {
+  RunConfig cfg;
+  cfg.scenario = ScenarioKind::Helix;
+  cfg.duration_s = 35.0;  // 3,500 control steps at 100 Hz
+  std::vector<double> seen;
+  run_closed_loop(cfg, SimParams{}, [&](double t_s) { seen.push_back(t_s); });
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_NEAR(seen[0], 9.99, 1e-9);
+  EXPECT_NEAR(seen[1], 19.99, 1e-9);
+  EXPECT_NEAR(seen[2], 29.99, 1e-9);
 }
 
 }  // namespace

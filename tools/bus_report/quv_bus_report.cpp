@@ -5,6 +5,8 @@
 // (SOF 1, arbitration 32, control 6, data 8n, CRC 16, ACK 2, EOF 7, IFS 3), and at most
 // floor((53 + 8n) / 4) stuff bits over the 54 + 8n bits from SOF to the CRC (worst case).
 #include <CLI/CLI.hpp>
+
+#include "quv/cli/cli_support.hpp"
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -42,14 +44,17 @@ template <class T> Traffic measure(const T& msg, const char* name, const char* s
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{"quv-bus-report: frames, bits and bus load of the QUV's bus traffic"};
   std::vector<double> rates{100, 200, 500};
   double bitrate = 1e6, esc_status_hz = 10, nodes = 3;
-  app.add_option("--rates", rates, "control (= navigation) rates, Hz")->capture_default_str();
-  app.add_option("--bitrate", bitrate, "bus bit rate, bit/s")->capture_default_str();
-  app.add_option("--esc-status-hz", esc_status_hz, "ESC Status rate per ESC, Hz")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--rates", rates, "control (= navigation) rates, Hz")->check(cli::finite_range(0.001, 1e5))
+      ->capture_default_str();
+  app.add_option("--bitrate", bitrate, "bus bit rate, bit/s")->check(cli::finite_range(1000, 1e7))->capture_default_str();
+  app.add_option("--esc-status-hz", esc_status_hz, "ESC Status rate per ESC, Hz")->check(cli::finite_range(0, 1e4))
+      ->capture_default_str();
+  if (const int rc = cli::parse(app, argc, argv, "quv-bus-report"); rc >= 0) return rc;
 
   EscRawCommand cmd;
   cmd.count = 4;
@@ -85,3 +90,7 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+}  // namespace
+
+// What it printed must have reached standard output (a full disk, a closed pipe: status 1).
+int main(int argc, char** argv) { return quv::cli::finish(run(argc, argv), "quv-bus-report"); }

@@ -3,6 +3,8 @@
 // On CAN the flight's frames win arbitration against them; what is tested is that the receivers
 // drop them cheaply and lose nothing they need.
 #include <CLI/CLI.hpp>
+
+#include "quv/cli/cli_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -20,16 +22,12 @@ int main(int argc, char** argv) {
   double rate = 5000.0, duration_s = 10.0;
   int node_id = 77, data_type_id = 1999;
   app.add_option("--can", iface, hal::kCanPortSpecHelp)->required();
-  app.add_option("--rate", rate, "frames per second")->capture_default_str();
-  app.add_option("--duration", duration_s, "how long, s")->capture_default_str();
+  app.add_option("--rate", rate, "frames per second")->check(cli::finite_range(1, 1e6))->capture_default_str();
+  app.add_option("--duration", duration_s, "how long, s")->check(cli::positive_finite())->capture_default_str();
   app.add_option("--node-id", node_id, "source node ID of the frames")->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--data-type", data_type_id, "message data type ID of the frames")->check(CLI::Range(0, 65535))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  if (!(std::isfinite(rate) && rate > 0 && rate <= 1e6) || !(std::isfinite(duration_s) && duration_s > 0)) {
-    std::fprintf(stderr, "quv-can-flood: error: --rate must be in (0, 1e6] and --duration positive\n");
-    return 2;
-  }
+  if (const int rc = cli::parse(app, argc, argv, "quv-can-flood"); rc >= 0) return rc;
   const std::unique_ptr<hal::HostCanPort> can = hal::open_can_port(iface);
   if (!can->ok()) {
     std::fprintf(stderr, "quv-can-flood: error: %s\n", can->error().c_str());

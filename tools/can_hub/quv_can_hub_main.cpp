@@ -5,6 +5,8 @@
 //
 //   quv-can-hub --listen /tmp/quv-bus.sock [--connect slcan:unix:/tmp/qemu-uart.sock] [--log FILE]
 #include <CLI/CLI.hpp>
+
+#include "quv/cli/cli_support.hpp"
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -77,12 +79,7 @@ int main(int argc, char** argv) {
   app.add_option("--listen", listen_path, "Unix socket the members join with --can slcan:unix:PATH")->required();
   app.add_option("--connect", upstream_specs, "an SLCAN link the hub joins itself, e.g. slcan:unix:/tmp/qemu.sock");
   app.add_option("--log", log_path, "write every frame on the bus to FILE in candump log format");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const int rc = cli::parse(app, argc, argv, "quv-can-hub"); rc >= 0) return rc;
 
   std::string why;
   const int listen_fd = listen_on(listen_path, why);

@@ -3,6 +3,8 @@
 // confirms an arm or disarm by the mode the flight controller reports in its NodeStatus,
 // never by assuming the command was taken.
 #include <CLI/CLI.hpp>
+
+#include "quv/cli/cli_support.hpp"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -148,7 +150,8 @@ bool parse_kind(const std::string& name, uint8_t& kind) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{"quv-cmd: arm, disarm, start a built-in trajectory or stream setpoints to quv-fc over CAN"};
   app.require_subcommand(1);
   std::string iface;
@@ -158,7 +161,8 @@ int main(int argc, char** argv) {
   app.add_option("--node-id", node_id, "this tool's node ID (quv-fc accepts commands from --commander nodes)")
       ->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--fc-node", fc_node, "the flight controller's node ID")->check(CLI::Range(1, 127))->capture_default_str();
-  app.add_option("--timeout", timeout_s, "how long to wait for the flight controller to confirm, s")->capture_default_str();
+  app.add_option("--timeout", timeout_s, "how long to wait for the flight controller to confirm, s")
+      ->check(cli::positive_finite())->capture_default_str();
 
   std::string arm_mode = "builtin";
   auto* arm = app.add_subcommand("arm", "arm into a mode and wait until the flight controller reports it");
@@ -169,9 +173,12 @@ int main(int argc, char** argv) {
   double offset_s = 0.0, amplitude = 1.0, rate = 1.0;
   auto add_traj = [&](CLI::App* c) {
     c->add_option("--trajectory", trajectory, "helix | aggressive | depth")->capture_default_str();
-    c->add_option("--offset", offset_s, "start this long after reception, s")->capture_default_str();
-    c->add_option("--amplitude", amplitude, "scale of the displacement")->capture_default_str();
-    c->add_option("--rate", rate, "scale of the trajectory's time")->capture_default_str();
+    c->add_option("--offset", offset_s, "start this long after reception, s")->check(cli::finite_range(-86400, 86400))
+        ->capture_default_str();
+    c->add_option("--amplitude", amplitude, "scale of the displacement")->check(cli::finite_range(1e-6, 100))
+        ->capture_default_str();
+    c->add_option("--rate", rate, "scale of the trajectory's time")->check(cli::finite_range(1e-6, 100))
+        ->capture_default_str();
   };
   auto* start = app.add_subcommand("start", "start a built-in trajectory (then arm --mode builtin)");
   add_traj(start);
@@ -182,7 +189,7 @@ int main(int argc, char** argv) {
   auto* sp = app.add_subcommand("setpoints", "stream quv.TrajectorySetpoint from a CSV at its own times (real time)");
   sp->add_option("--csv", csv, "header t,xi,eta,zeta and optionally v_xi,v_eta,v_zeta,a_xi,a_eta,a_zeta")->required();
   auto* status = app.add_subcommand("status", "print the flight controller's status once");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = cli::parse(app, argc, argv, "quv-cmd"); rc >= 0) return rc;
 
   uint8_t kind = 0;
   if ((*start || *fly) && !parse_kind(trajectory, kind))
@@ -257,3 +264,7 @@ int main(int argc, char** argv) {
   std::printf("sent %zu setpoints\n", rows.size());
   return 0;
 }
+}  // namespace
+
+// What it printed must have reached standard output (a full disk, a closed pipe: status 1).
+int main(int argc, char** argv) { return quv::cli::finish(run(argc, argv), "quv-cmd"); }

@@ -54,7 +54,10 @@ std::string candump_line(const CanFrame& f, uint64_t t_us, const std::string& if
   std::string out = stamp;
   out += iface;
   out += ' ';
-  if (f.extended) append_hex(out, f.id & CanFrame::kExtendedIdMask, 8);
+  // An error frame keeps CAN_ERR_FLAG in its 8-digit ID, as candump -l writes it, so that it
+  // reads back as an error frame and not as a data frame.
+  if (f.error) append_hex(out, (f.id & CanFrame::kExtendedIdMask) | kErrorFlag, 8);
+  else if (f.extended) append_hex(out, f.id & CanFrame::kExtendedIdMask, 8);
   else append_hex(out, f.id & 0x7FFu, 3);
   const int max_len = f.fd ? 64 : 8;
   const int len = f.len > max_len ? max_len : f.len;
@@ -79,6 +82,7 @@ bool parse_candump_line(const std::string& line, CanFrame& f, uint64_t& t_us, st
   if (close == std::string::npos || dot == std::string::npos || dot > close || close - dot - 1 != 6) return false;
   uint64_t sec = 0, usec = 0;
   if (!parse_decimal(line.substr(1, dot - 1), sec) || !parse_decimal(line.substr(dot + 1, 6), usec)) return false;
+  if (sec > (UINT64_MAX - usec) / 1000000u) return false;  // beyond 584,542 years of µs: not a time
   const size_t name_end = line.find(' ', close + 2);
   if (name_end == std::string::npos || name_end == close + 2) return false;
   const std::string name = line.substr(close + 2, name_end - close - 2);

@@ -27,7 +27,8 @@ struct ReplaySample {
   Wrench<double> U;
 };
 
-/// Integrates from the first row's time to the last's at step dt_s (RK4, yaw held).
+/// Integrates from the first row's time to the last's at step dt_s (RK4, yaw held). Stops early,
+/// before the first state that is not physical_state() (a diverged run: absurd inputs).
 std::vector<ReplaySample> replay_inputs(const Plant& plant, const NavState<double>& x0,
                                         const std::vector<InputRow>& rows, double dt_s);
 

@@ -2,6 +2,7 @@
 // Closed-loop run in one process: RK4 plant at a fixed step, controller at its own rate with a
 // zero-order hold on U between control steps.
 #include <string>
+#include <functional>
 #include <vector>
 
 #include "quv/sim/actuated_plant.hpp"
@@ -35,14 +36,28 @@ struct Sample {
 };
 
 struct RunResult {
-  std::vector<Sample> samples;
+  std::vector<Sample> samples;  // up to the divergence, if there was one
   unsigned rejected_steps = 0;  // control steps the controller refused (flagged, zero output)
+  double diverged_at_s = -1.0;  // when the plant's state left the finite, physical range (-1: never)
+  bool diverged() const { return diverged_at_s >= 0.0; }
 };
+
+/// The most samples a run keeps in memory (about 1 GiB of Sample): a longer run is refused
+/// before it starts, with the size it would need, rather than failing to allocate mid-way.
+inline constexpr double kMaxRunSamples = 5e6;
 
 /// Checks a run configuration; returns an empty string when it is fine, else the problem.
 std::string validate(const RunConfig& cfg);
 
-/// Runs the closed loop. The configuration must have passed validate().
-RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params);
+/// Finite, and within what any vehicle could do (10,000 km, 1 km/s, 10,000 rad/s): a run whose
+/// state leaves this range has diverged.
+bool physical_state(const NavState<double>& x);
+
+/// Called now and then during a run with the simulated time reached (for a progress line).
+using RunProgress = std::function<void(double t_s)>;
+
+/// Runs the closed loop. The configuration must have passed validate(). `progress`, if given,
+/// is called every 1,000 control steps.
+RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const RunProgress& progress = {});
 
 }  // namespace quv::sim
