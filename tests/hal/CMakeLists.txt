@@ -1,5 +1,6 @@
 # tests/hal: the DroneCAN codec against the golden vectors of the facts file, an independent
-# reference bit packer, _Float16, and round-trip and state-machine properties.
+# reference bit packer, _Float16, and round-trip and state-machine properties; the service types
+# and service transfers.
 quv_test(test_dronecan unit
   test_dronecan_bits.cpp
   test_dronecan_float16.cpp
@@ -9,6 +10,9 @@ quv_test(test_dronecan unit
   test_dronecan_transmit.cpp
   test_dronecan_receive.cpp
   test_dronecan_messages.cpp
+  test_dronecan_service_types.cpp
+  test_dronecan_service_signatures.cpp
+  test_dronecan_service_transport.cpp
 )
 target_link_libraries(test_dronecan PRIVATE quv_dronecan quv_dronecan_dsdl)
 # The signature test reads the project's .uavcan files at run time.

@@ -77,6 +77,8 @@ quv_target_tests(quv-tests-codec-netduinoplus2
     ${QUV_TESTS}/hal/test_dronecan_crc.cpp ${QUV_TESTS}/hal/test_dronecan_signatures.cpp
     ${QUV_TESTS}/hal/test_dronecan_can_id.cpp ${QUV_TESTS}/hal/test_dronecan_transmit.cpp
     ${QUV_TESTS}/hal/test_dronecan_receive.cpp ${QUV_TESTS}/hal/test_dronecan_messages.cpp
+    ${QUV_TESTS}/hal/test_dronecan_service_types.cpp ${QUV_TESTS}/hal/test_dronecan_service_signatures.cpp
+    ${QUV_TESTS}/hal/test_dronecan_service_transport.cpp
     ${PROJECT_SOURCE_DIR}/hal/dronecan/src/dsdl_normalize.cpp
   LIBS quv_dronecan)
 # The signature test reads the project's .uavcan files: through semihosting, from the host.

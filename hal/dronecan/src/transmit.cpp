@@ -1,4 +1,4 @@
-// Splitting a message transfer into classic CAN frames; see transmit.hpp.
+// Splitting a transfer into classic CAN frames; see transmit.hpp.
 #include "quv/dronecan/transmit.hpp"
 
 #include "quv/dronecan/can_id.hpp"
@@ -6,14 +6,38 @@
 
 namespace quv::dronecan {
 
-TransferFrames::TransferFrames(const MessageTransfer& t) : t_(t) {
-  if (t.priority > kPriorityLowest) error_ = TxError::kBadPriority;
-  else if (t.source_node_id == 0 || t.source_node_id > kMaxNodeId) error_ = TxError::kBadSourceNode;
-  else if (t.transfer_id > kTransferIdMask) error_ = TxError::kBadTransferId;
-  else if (t.payload == nullptr && t.payload_len > 0) error_ = TxError::kNullPayload;
+namespace {
+
+TxError check_sender(const TxTransfer& t) {
+  if (t.priority > kPriorityLowest) return TxError::kBadPriority;
+  if (t.source_node_id == 0 || t.source_node_id > kMaxNodeId) return TxError::kBadSourceNode;
+  if (t.transfer_id > kTransferIdMask) return TxError::kBadTransferId;
+  if (t.payload == nullptr && t.payload_len > 0) return TxError::kNullPayload;
+  return TxError::kNone;
+}
+
+// The CAN ID of a transfer other than a message, which must be a service request or response with
+// an 8-bit service type ID, to a node. Out of line: the message path only tests the kind.
+[[gnu::noinline]] TxError service_can_id(const TxTransfer& t, std::uint32_t& can_id) {
+  if (!is_service(t.kind)) return TxError::kUnsupportedKind;
+  if (t.data_type_id > kMaxServiceTypeId) return TxError::kBadServiceTypeId;
+  if (t.destination_node_id == 0 || t.destination_node_id > kMaxNodeId) return TxError::kBadDestinationNode;
+  can_id = make_service_can_id(t.priority, static_cast<std::uint8_t>(t.data_type_id),
+                               t.kind == TransferKind::kServiceRequest, t.destination_node_id, t.source_node_id);
+  return TxError::kNone;
+}
+
+}  // namespace
+
+TransferFrames::TransferFrames(const TxTransfer& t) : t_(t), error_(check_sender(t)) {
   if (error_ != TxError::kNone) return;
+  if (t.kind == TransferKind::kMessage) {
+    can_id_ = make_message_can_id(t.priority, t.data_type_id, t.source_node_id);
+  } else {
+    error_ = service_can_id(t, can_id_);
+    if (error_ != TxError::kNone) return;
+  }
   count_ = frame_count_for_payload(t.payload_len);
-  can_id_ = make_message_can_id(t.priority, t.data_type_id, t.source_node_id);
   if (count_ > 1) crc_ = transfer_crc(t.signature, t.payload, t.payload_len);
 }
 
@@ -43,7 +67,7 @@ bool TransferFrames::next(hal::CanFrame& f) {
   return true;
 }
 
-TxResult make_message_frames(const MessageTransfer& t, hal::CanFrame* out, std::size_t out_capacity) {
+TxResult make_transfer_frames(const TxTransfer& t, hal::CanFrame* out, std::size_t out_capacity) {
   TransferFrames frames(t);
   TxResult r;
   r.error = frames.error();

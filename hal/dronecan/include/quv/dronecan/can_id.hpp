@@ -58,12 +58,45 @@ constexpr std::uint32_t make_service_can_id(std::uint8_t priority, std::uint8_t 
          (source_node_id & 0x7Fu);
 }
 
+inline constexpr std::uint8_t kMaxServiceTypeId = 255;  // service type IDs are 8 bits
+
+/// The service bit (1 for service frames) and, in a service frame, the request bit.
+inline constexpr std::uint32_t kCanIdServiceBit = 1u << 7;
+inline constexpr std::uint32_t kCanIdRequestBit = 1u << 15;
+
+constexpr bool is_service(TransferKind kind) {
+  return kind == TransferKind::kServiceRequest || kind == TransferKind::kServiceResponse;
+}
+
+// Keys the receiver compares instead of parsed fields: one 32-bit compare per slot or type.
+//  * The transfer descriptor (data type, kind, source, destination; spec ch. 4.1) of a frame is its
+//    CAN ID without the priority: message: dtid | 0 | src; service: stid | request | dest | 1 | src.
+//    The service bit keeps the two forms apart, and it is never 0 (a message has a source).
+//  * The data type key is the descriptor without the nodes: the type ID, the service bit and, for a
+//    service, the request bit; data_type_key() makes the same key from a registration.
+inline constexpr std::uint32_t kDescriptorKeyMask = 0x00FFFFFFu;
+inline constexpr std::uint32_t kMessageTypeKeyMask = 0x00FFFF00u;  // bit 7 is 0 in a message frame
+inline constexpr std::uint32_t kServiceTypeKeyMask = 0x00FF8080u;
+
+constexpr std::uint32_t transfer_descriptor_key(std::uint32_t can_id) { return can_id & kDescriptorKeyMask; }
+
+constexpr std::uint32_t frame_data_type_key(std::uint32_t can_id) {
+  return (can_id & kCanIdServiceBit) != 0 ? can_id & kServiceTypeKeyMask : can_id & kMessageTypeKeyMask;
+}
+
+/// The key of a message type or of one direction of a service type (the ID masked to its field).
+constexpr std::uint32_t data_type_key(TransferKind kind, std::uint16_t data_type_id) {
+  if (!is_service(kind)) return static_cast<std::uint32_t>(data_type_id) << 8;
+  return (static_cast<std::uint32_t>(data_type_id & 0xFFu) << 16) |
+         (kind == TransferKind::kServiceRequest ? kCanIdRequestBit : 0u) | kCanIdServiceBit;
+}
+
 constexpr CanIdFields parse_can_id(std::uint32_t can_id) {
   CanIdFields f;
   f.priority = static_cast<std::uint8_t>((can_id >> 24) & 0x1Fu);
   f.source_node_id = static_cast<std::uint8_t>(can_id & 0x7Fu);
-  if ((can_id & (1u << 7)) != 0) {
-    f.kind = (can_id & (1u << 15)) != 0 ? TransferKind::kServiceRequest : TransferKind::kServiceResponse;
+  if ((can_id & kCanIdServiceBit) != 0) {
+    f.kind = (can_id & kCanIdRequestBit) != 0 ? TransferKind::kServiceRequest : TransferKind::kServiceResponse;
     f.data_type_id = static_cast<std::uint16_t>((can_id >> 16) & 0xFFu);
     f.destination_node_id = static_cast<std::uint8_t>((can_id >> 8) & 0x7Fu);
   } else if (f.source_node_id == 0) {

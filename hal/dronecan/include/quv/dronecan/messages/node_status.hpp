@@ -48,4 +48,12 @@ bool encode(const NodeStatus& msg, std::uint8_t* buf, std::size_t capacity, std:
 /// False if the payload is shorter than 7 bytes.
 bool decode(const std::uint8_t* payload, std::size_t len, NodeStatus& msg);
 
+class BitWriter;
+class BitReader;
+/// NodeStatus as a field of another type (GetNodeInfo's response starts with one): its 56 bits at
+/// the writer's (reader's) position. False once the writer (reader) has run out of room; `msg` is
+/// then left as it was.
+bool write_nested(BitWriter& w, const NodeStatus& msg);
+bool read_nested(BitReader& r, NodeStatus& msg);
+
 }  // namespace quv::dronecan
