@@ -9,7 +9,11 @@ add_library(quv_fw_app STATIC
   app/src/reference_source.cpp
   app/src/flight_controller.cpp
   app/src/fc_node.cpp
+  app/src/fc_node_services.cpp
+  app/src/fc_version.cpp
+  app/src/unique_id.cpp
 )
+include(app/fc_version.cmake)
 target_include_directories(quv_fw_app PUBLIC app/include)
 target_link_libraries(quv_fw_app PUBLIC quv_control quv_dronecan quv_hal_node)
 target_compile_options(quv_fw_app PRIVATE -fno-exceptions -fno-rtti)

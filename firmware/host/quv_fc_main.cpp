@@ -6,11 +6,13 @@
 #include "quv/cli/cli_support.hpp"
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "quv/fw/fc_node.hpp"
+#include "quv/fw/unique_id.hpp"
 #include "quv/hal/candump_log.hpp"
 #include "quv/hal/host_can_port.hpp"
 #include "quv/hal/posix_time.hpp"
@@ -35,6 +37,20 @@ void print_status(const fw::FcNode& node, const hal::HostCanPort& can, uint64_t 
   std::fprintf(stderr, " error_frames=%llu tx_dropped=%llu failsafes=%u esc_failsafes=%u escs_seen=0x%X%s\n",
                (unsigned long long)ps.error_frames, (unsigned long long)ps.tx_dropped, c.failsafe_entries,
                c.esc_failsafe_entries, unsigned(fc.escs().seen_mask()), can.link_counters().c_str());
+}
+
+// GetNodeInfo's unique ID: this machine's /etc/machine-id folded with the node ID (two quv-fc on
+// one machine differ). Without a machine ID, zeros ("unknown", as the DSDL allows), and a note.
+void set_host_unique_id(fw::FcNode& node, uint8_t node_id) {
+  std::ifstream f("/etc/machine-id");
+  std::string id;
+  if (!(f >> id) || id.empty()) {
+    std::fprintf(stderr, "quv-fc: note: no /etc/machine-id; GetNodeInfo reports an all-zero unique ID\n");
+    return;
+  }
+  uint8_t uid[fw::kUniqueIdLen];
+  fw::derive_unique_id(id.data(), id.size(), node_id, uid);
+  node.set_unique_id(uid);
 }
 
 }  // namespace
@@ -88,6 +104,7 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < 4; ++i) cfg.nodes.commanders[i] = i < commanders.size() ? uint8_t(commanders[i]) : 0;
   cfg.loop_period_us = static_cast<uint32_t>(std::lround(1e6 / rate_hz));
   fw::FcNode node(*port, cfg);
+  set_host_unique_id(node, cfg.nodes.flight_controller);
   hal::install_stop_handlers();
 
   const uint64_t start_wall = wall.now_us();
@@ -100,7 +117,9 @@ int main(int argc, char** argv) {
     while (!hal::stop_requested()) {
       hal::wait_readable(can->native_handle(), 100);
       uint64_t now = sim.now_us();
-      if (fw::step_on_navigation(node, now)) {
+      const bool stepped = fw::step_on_navigation(node, now);
+      if (node.restart_requested()) break;
+      if (stepped) {
         sim.set(now);
         last_nav_wall = wall.now_us();
         if (end_us && sim.now_us() >= end_us) break;
@@ -123,6 +142,7 @@ int main(int argc, char** argv) {
     while (!hal::stop_requested()) {
       const uint64_t now = wall.now_us();
       node.poll(now);
+      if (node.restart_requested()) break;  // answered ok by poll; the shutdown below stops the ESCs
       node.tick(now);
       if (end_us && now - start_wall >= end_us) break;
       next += period_us;
@@ -143,5 +163,11 @@ int main(int argc, char** argv) {
   // ESCs told to stop now rather than at their command timeout.
   node.shutdown(lockstep ? sim.now_us() : wall.now_us());
   print_status(node, *can, lockstep ? sim.now_us() : wall.now_us() - start_wall);
+  // A RestartNode request (only accepted while disarmed): exit 0 for the supervisor (systemd,
+  // a shell loop) to start the program again. The response went out in the poll that took it.
+  if (node.restart_requested()) {
+    std::fprintf(stderr, "quv-fc: restart requested\n");
+    return 0;
+  }
   return rc;
 }

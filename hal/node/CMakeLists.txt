@@ -1,3 +1,3 @@
-add_library(quv_hal_node STATIC src/dronecan_node.cpp)
+add_library(quv_hal_node STATIC src/dronecan_node.cpp src/dronecan_node_tool.cpp)
 target_include_directories(quv_hal_node PUBLIC include)
 target_link_libraries(quv_hal_node PUBLIC quv_hal_headers quv_dronecan)

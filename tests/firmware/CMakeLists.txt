@@ -16,3 +16,8 @@ quv_test(test_time_units unit test_time_units.cpp)
 target_link_libraries(test_time_units PRIVATE quv_fw_app)
 quv_test(test_boot_report unit test_boot_report.cpp)
 target_link_libraries(test_boot_report PRIVATE quv_fw_app quv_hal_loopback)
+# FcNode's GetNodeInfo and RestartNode; the version checked against the project's and git's own.
+quv_test(test_fc_services unit test_fc_services.cpp)
+target_link_libraries(test_fc_services PRIVATE quv_fw_app quv_hal_loopback)
+target_compile_definitions(test_fc_services PRIVATE QUV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  QUV_PROJECT_VERSION_MAJOR=${PROJECT_VERSION_MAJOR} QUV_PROJECT_VERSION_MINOR=${PROJECT_VERSION_MINOR})

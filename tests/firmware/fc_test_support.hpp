@@ -24,6 +24,10 @@
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
+#include "quv/dronecan/receive.hpp"
+#include "quv/dronecan/services/get_node_info.hpp"
+#include "quv/dronecan/services/restart_node.hpp"
+#include "quv/dronecan/services/service_helpers.hpp"
 #include "quv/fw/fc_node.hpp"
 #include "quv/fw/flight_controller.hpp"
 #include "quv/hal/loopback_bus.hpp"
@@ -35,6 +39,7 @@ inline constexpr uint8_t kFcNode = 10;
 inline constexpr uint8_t kNavNode = 20;
 inline constexpr uint8_t kCommander = 100;
 inline constexpr uint8_t kStranger = 55;  // on the bus, but neither navigation nor commander
+inline constexpr uint8_t kTool = 125;     // a DroneCAN tool asking for services (neither either)
 
 inline constexpr uint32_t kNavTimeoutUs = 100000;       // docs/bus.md: "received within 100 ms"
 inline constexpr uint32_t kSetpointTimeoutUs = 500000;  // docs/bus.md: "stop for 500 ms"
@@ -291,6 +296,31 @@ class Rig {
     for (const hal::CanFrame& f : fs) EXPECT_TRUE(send_frame(f));
   }
 
+  /// A service request from `src` (kTool: its responses are collected) to `server`, with the next
+  /// transfer ID of (service, src); returns that ID.
+  template <class T> uint8_t request(const T& q, uint8_t src = kTool, uint8_t prio = 20, uint8_t server = kFcNode) {
+    uint8_t& next = request_tids_[{T::kDataTypeId, src}];
+    const uint8_t tid = next;
+    next = uint8_t((next + 1) & 31u);
+    hal::CanFrame f[4];
+    const dronecan::TxResult r = dronecan::make_service_frames(q, prio, src, server, tid, f, 4);
+    EXPECT_TRUE(r.ok());
+    for (size_t i = 0; i < r.frame_count; ++i) EXPECT_TRUE(send_frame(f[i]));
+    return tid;
+  }
+  /// Takes what the FC sent since the last tick or collect (poll sends only service responses:
+  /// any message is a failure) into `responses`.
+  void collect_responses() {
+    hal::CanFrame f;
+    while (spy_.receive(f)) {
+      const dronecan::CanIdFields id = dronecan::parse_can_id(f.id);
+      if (id.source_node_id != kFcNode) continue;  // hand-made
+      if (id.kind == dronecan::TransferKind::kServiceResponse) take_response_frame(f);
+      else ADD_FAILURE() << "the FC sent a " << (id.kind == dronecan::TransferKind::kMessage ? "message" : "request")
+                         << " of type " << id.data_type_id << " outside a tick";
+    }
+  }
+
   int poll(uint64_t t_us) { return fc_.poll(t_us); }
   /// The board's report that the period just run took too long.
   void report_overrun() { fc_.report_overrun(); }
@@ -312,7 +342,15 @@ class Rig {
     hal::CanFrame f;
     while (spy_.receive(f)) {
       const dronecan::CanIdFields id = dronecan::parse_can_id(f.id);
-      if (id.kind != dronecan::TransferKind::kMessage || id.source_node_id != kFcNode) continue;  // hand-made
+      if (id.source_node_id != kFcNode) continue;  // hand-made
+      if (id.kind == dronecan::TransferKind::kServiceResponse) {
+        take_response_frame(f);
+        continue;
+      }
+      if (id.kind != dronecan::TransferKind::kMessage) {
+        ADD_FAILURE() << "the FC sent a service request, type " << id.data_type_id;
+        continue;
+      }
       if (!f.extended || f.rtr || f.error || f.fd || f.len < 1 || f.len > 8) {
         ADD_FAILURE() << "malformed frame from the FC at t=" << t_us;
         continue;
@@ -374,6 +412,7 @@ class Rig {
   }
 
   const fw::FcNode& fc() const { return fc_; }
+  fw::FcNode& fc_mut() { return fc_; }
   const fw::FlightController& ctl() const { return fc_.controller(); }
   const dronecan::RxStats& rx() const { return fc_.node().rx_stats(); }
   InjectPort& fc_port() { return fc_port_; }
@@ -388,8 +427,31 @@ class Rig {
     std::string text;
   };
   std::vector<LogRecord> logs;
+  /// The FC's service responses to kTool, complete and CRC-checked (by the codec's receiver, large
+  /// enough for GetNodeInfo), in order; and every frame of them as sent.
+  std::vector<dronecan::LargeRxTransfer> responses;
+  std::vector<hal::CanFrame> response_frames;
+  /// The response receiver's reasons, for a test that expects none.
+  const dronecan::RxStats& response_rx() const { return response_rx_.stats(); }
 
  private:
+  static dronecan::LargeReceiver make_response_receiver() {
+    dronecan::LargeReceiver rx(kTool);
+    EXPECT_TRUE(rx.register_type(dronecan::registration_of<dronecan::GetNodeInfoResponse, dronecan::LargeReceiver>()));
+    EXPECT_TRUE(rx.register_type(dronecan::registration_of<dronecan::RestartNodeResponse, dronecan::LargeReceiver>()));
+    return rx;
+  }
+  void take_response_frame(const hal::CanFrame& f) {
+    response_frames.push_back(f);
+    dronecan::LargeRxTransfer t;
+    const dronecan::RxResult r = response_rx_.on_frame(f, 0, t);
+    if (r.status == dronecan::RxStatus::kTransferComplete) responses.push_back(t);
+    else if (r.status == dronecan::RxStatus::kRejected && r.reason != dronecan::RxReject::kServiceNotForUs)
+      ADD_FAILURE() << "a response frame rejected: " << dronecan::rx_reject_name(r.reason);
+  }
+  dronecan::LargeReceiver response_rx_ = make_response_receiver();
+  std::map<std::pair<uint16_t, uint8_t>, uint8_t> request_tids_;
+
   hal::LoopbackBus bus_;
   hal::LoopbackPort& fc_lb_;
   hal::LoopbackPort& tx_;

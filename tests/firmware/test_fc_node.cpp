@@ -872,13 +872,22 @@ TEST_F(FcNodeMalformed, ErrorFrame) {
   expect_unaffected();
 }
 
-TEST_F(FcNodeMalformed, ServiceFrame) {
-  // A GetNodeInfo request (service 1) to the FC, and a service response with ArmCommand's low bits.
+TEST_F(FcNodeMalformed, ServiceFramesItDoesNotServe) {
+  // The FC serves GetNodeInfo and RestartNode only (test_fc_services): a param.GetSet request
+  // (service 11) to it, and a service response with ArmCommand's low bits, are unknown types.
   const RxSnapshot b = snap();
-  p.rig.send_frame(frame(dronecan::make_service_can_id(30, 1, true, kFcNode, kCommander), {0xC0}));
+  p.rig.send_frame(frame(dronecan::make_service_can_id(30, 11, true, kFcNode, kCommander), {0xC0}));
   p.rig.send_frame(frame(dronecan::make_service_can_id(6, 0xAC, false, kFcNode, kCommander), {0x14, 0x00, 0xC1}));
   p.rig.poll(t);
-  expect_only(b, RxReject::kServiceFrame, 2, 2);
+  expect_only(b, RxReject::kUnknownDataType, 2, 2);
+  // A GetNodeInfo request to another node: not ours (and not counted as an error).
+  const RxSnapshot c = snap();
+  p.rig.send_frame(frame(dronecan::make_service_can_id(30, 1, true, kFcNode + 1, kCommander), {0xC0}));
+  p.rig.poll(t);
+  expect_only(c, RxReject::kServiceNotForUs, 1, 1);
+  EXPECT_EQ(p.rig.rx().total_rejected(), c.rx.total_rejected());
+  p.rig.collect_responses();
+  EXPECT_TRUE(p.rig.response_frames.empty()) << "none of them answered";
   expect_unaffected();
 }
 
@@ -960,6 +969,7 @@ struct Model {
   uint32_t rejected[fw::kRejectionCount] = {};
   uint32_t nav_ok = 0, sp_ok = 0, cmd_ok = 0, esc_ok = 0, esc_rej = 0, peer_status = 0, undecodable = 0, failsafes = 0;
   uint32_t nav_rx_n = 0, sp_rx_n = 0, cmd_rx_n = 0;
+  uint32_t service_requests = 0;  // GetNodeInfo and RestartNode requests that decoded
   uint32_t huge_nav_taken = 0, huge_scale_taken = 0;  // finite but absurd inputs that passed (must stay 0)
 
   bool fresh(uint64_t t) const { return have_nav && t >= nav_rx && t - nav_rx <= kNavTimeoutUs; }
@@ -977,6 +987,13 @@ struct Model {
 
   void on_transfer(const dronecan::RxTransfer& x, uint64_t t) {
     const uint8_t src = x.source_node_id;
+    if (x.kind == dronecan::TransferKind::kServiceRequest) {  // answered, never the flight's business
+      dronecan::RestartNodeRequest q;
+      if (x.data_type_id == dronecan::RestartNodeRequest::kDataTypeId && !dronecan::decode_transfer(x, q))
+        return void(++undecodable);
+      ++service_requests;
+      return;
+    }
     switch (x.data_type_id) {
       case NavigationState::kDataTypeId: {
         NavigationState m;
@@ -1121,7 +1138,9 @@ FuzzStats run_fuzz(uint32_t seed, int ticks) {
   Rig rig(fuzz_config());
   Fuzz z(seed);
   Model model;
-  dronecan::Receiver shadow;
+  dronecan::Receiver shadow(kFcNode);  // the FC serves two services at its node ID
+  shadow.register_type(dronecan::registration_of<dronecan::GetNodeInfoRequest>());
+  shadow.register_type(dronecan::registration_of<dronecan::RestartNodeRequest>());
   shadow.register_type(dronecan::registration_of<NavigationState>());
   shadow.register_type(dronecan::registration_of<TrajectorySetpoint>());
   shadow.register_type(dronecan::registration_of<TrajectoryCommand>());
@@ -1254,6 +1273,7 @@ FuzzStats run_fuzz(uint32_t seed, int ticks) {
     EXPECT_EQ(c.nav_accepted, model.nav_ok);
     EXPECT_EQ(c.setpoints_accepted, model.sp_ok);
     EXPECT_EQ(c.commands_accepted, model.cmd_ok);
+    EXPECT_EQ(rig.fc().counters().node_info_requests + rig.fc().counters().restart_requests, model.service_requests);
     EXPECT_EQ(rig.ctl().mode(), model.mode) << "after poll, seed " << seed << " k " << k;
 
     // One control period.

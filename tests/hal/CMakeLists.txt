@@ -17,3 +17,7 @@ quv_test(test_dronecan unit
 target_link_libraries(test_dronecan PRIVATE quv_dronecan quv_dronecan_dsdl)
 # The signature test reads the project's .uavcan files at run time.
 target_compile_definitions(test_dronecan PRIVATE QUV_DSDL_DIR="${PROJECT_SOURCE_DIR}/tools/dsdl")
+
+# hal/node: DronecanNode serving requests and ToolDronecanNode sending them, on the loopback bus.
+quv_test(test_dronecan_node unit test_dronecan_node.cpp)
+target_link_libraries(test_dronecan_node PRIVATE quv_hal_node quv_hal_loopback)

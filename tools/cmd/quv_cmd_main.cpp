@@ -1,5 +1,6 @@
 // quv-cmd: the operator's tool on the bus. Arms and disarms the flight controller, starts a
-// built-in trajectory, streams setpoints from a CSV, and reads the controller's status. It
+// built-in trajectory, streams setpoints from a CSV, reads the controller's status, asks it who it
+// is (uavcan.protocol.GetNodeInfo) and lists the nodes on the bus. It
 // confirms an arm or disarm by the mode the flight controller reports in its NodeStatus,
 // never by assuming the command was taken.
 #include <CLI/CLI.hpp>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "quv/dronecan/messages/quv_arm_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
+#include "quv/dronecan/services/get_node_info.hpp"
 #include "quv/hal/dronecan_node.hpp"
 #include "quv/hal/host_can_port.hpp"
 #include "quv/hal/posix_time.hpp"
@@ -30,6 +33,7 @@ namespace {
 constexpr uint8_t kPrioCommand = 6;
 constexpr uint8_t kPrioSetpoint = 10;
 constexpr uint8_t kPrioNodeStatus = 31;
+constexpr uint8_t kPrioNodeInfo = 30;  // a tool's question, below every control message
 const char* const kModeNames[] = {"disarmed", "hold", "track-setpoint", "track-builtin", "failsafe-nav", "failsafe-esc", "failsafe-attitude"};
 
 int fail(int code, const std::string& msg) {
@@ -44,26 +48,39 @@ struct FcStatus {
   int rejected() const { return msg.vendor_specific_status_code >> 8; }
 };
 
+// What the bus told us of one node: its latest NodeStatus, and its GetNodeInfo once it answered.
+struct PeerInfo {
+  NodeStatus status;
+  bool info_known = false;
+  GetNodeInfoResponse info;
+  bool info_pending = false;
+  uint8_t info_tid = 0;  // of the latest request: only its response is taken
+};
+
 class Link {
  public:
   Link(hal::HostCanPort& can, uint8_t node_id, uint8_t fc_node) : can_(can), node_(can, node_id), fc_node_(fc_node) {
     node_.subscribe<NodeStatus>();
+    node_.accept_responses<GetNodeInfoResponse>();
   }
   template <class T> bool send(const T& msg, uint8_t prio) { return node_.publish(msg, prio); }
+  /// Sends a GetNodeInfo request to `server`; its response lands in peers()[server].
+  bool ask_node_info(uint8_t server) {
+    PeerInfo& p = peers_[server];
+    if (!node_.request(GetNodeInfoRequest{}, server, kPrioNodeInfo, &p.info_tid)) return false;
+    p.info_pending = true;
+    return true;
+  }
+  /// Every node heard from (NodeStatus or a response), by node ID.
+  const std::map<uint8_t, PeerInfo>& peers() const { return peers_; }
   // Reads what arrived within wait_ms; returns the latest flight-controller status. Every call
   // keeps this node's NodeStatus going.
   const FcStatus& pump(int wait_ms) {
     heartbeat();
     hal::wait_readable(can_.native_handle(), wait_ms);
     heartbeat();
-    RxTransfer t;
-    while (node_.next_transfer(clock_.now_us(), t)) {
-      NodeStatus s;
-      if (t.source_node_id == fc_node_ && decode_transfer(t, s)) {
-        status_.msg = s;
-        status_.seen = true;
-      }
-    }
+    hal::ToolDronecanNode::Transfer t;
+    while (node_.next_transfer(clock_.now_us(), t)) take(t);
     return status_;
   }
   uint64_t now_us() const { return clock_.now_us(); }
@@ -87,11 +104,33 @@ class Link {
     ++beats_;
   }
 
+  void take(const hal::ToolDronecanNode::Transfer& t) {
+    const uint8_t src = t.source_node_id;
+    if (src == node_.node_id()) return;  // our own frames, on an adapter that echoes them
+    NodeStatus s;
+    if (decode_transfer(t, s)) {
+      peers_[src].status = s;
+      if (src == fc_node_) {
+        status_.msg = s;
+        status_.seen = true;
+      }
+      return;
+    }
+    GetNodeInfoResponse info;
+    const auto p = peers_.find(src);
+    if (p == peers_.end() || !p->second.info_pending || t.transfer_id != p->second.info_tid) return;  // not ours
+    if (!decode_transfer(t, info)) return;
+    p->second.info = info;
+    p->second.info_known = true;
+    p->second.info_pending = false;
+  }
+
   hal::HostCanPort& can_;
-  hal::DronecanNode node_;
+  hal::ToolDronecanNode node_;
   uint8_t fc_node_;
   hal::MonotonicClock clock_;
   FcStatus status_;
+  std::map<uint8_t, PeerInfo> peers_;
   const uint64_t start_us_ = clock_.now_us();
   uint64_t last_beat_us_ = 0;
   uint64_t beats_ = 0;
@@ -138,6 +177,99 @@ int command_mode(Link& link, uint8_t fc_node, uint8_t mode, double timeout_s,
   return fail(1, std::string("flight controller stays ") + mode_name(s.mode()) + " instead of " + mode_name(mode) +
                      "; its rejected-input count is " + std::to_string(s.rejected()) +
                      " (see quv-fc's status line for the reason; arming needs a fresh navigation state)");
+}
+
+const char* health_name(unsigned h) {
+  static const char* const names[] = {"ok", "warning", "error", "critical"};
+  return h < 4 ? names[h] : "?";
+}
+const char* uavcan_mode_name(unsigned m) {
+  static const char* const names[] = {"operational", "initialization", "maintenance", "software_update",
+                                      "?", "?", "?", "offline"};
+  return m < 8 ? names[m] : "?";
+}
+std::string node_name(const GetNodeInfoResponse& r) { return std::string(r.name, r.name_len); }
+std::string unique_id_hex(const GetNodeInfoResponse& r) {
+  std::string s;
+  char b[3];
+  for (uint8_t x : r.hardware_version.unique_id) {
+    std::snprintf(b, sizeof b, "%02x", x);
+    s += b;
+  }
+  return s;
+}
+std::string software_version(const SoftwareVersion& v) {
+  char b[48];
+  if (v.optional_field_flags & SoftwareVersion::kOptionalFieldFlagVcsCommit)
+    std::snprintf(b, sizeof b, "%u.%u commit %08x", v.major, v.minor, unsigned(v.vcs_commit));
+  else
+    std::snprintf(b, sizeof b, "%u.%u commit unknown", v.major, v.minor);
+  return b;
+}
+
+// Asks `server` for its GetNodeInfo, again every second (a lost frame), until it answers or the
+// timeout passes.
+const PeerInfo* ask_until_answered(Link& link, uint8_t server, double timeout_s) {
+  const uint64_t deadline = link.now_us() + uint64_t(timeout_s * 1e6);
+  uint64_t next_ask = 0;
+  while (link.now_us() < deadline && !hal::stop_requested()) {
+    if (link.now_us() >= next_ask) {
+      if (!link.ask_node_info(server)) return nullptr;
+      next_ask = link.now_us() + 1'000'000;
+    }
+    link.pump(20);
+    const auto p = link.peers().find(server);
+    if (p != link.peers().end() && p->second.info_known) return &p->second;
+  }
+  return nullptr;
+}
+
+int print_node_info(Link& link, uint8_t fc_node, double timeout_s) {
+  const PeerInfo* p = ask_until_answered(link, fc_node, timeout_s);
+  if (!p) return fail(1, "no GetNodeInfo response from node " + std::to_string(fc_node) + " within " +
+                             std::to_string(timeout_s) + " s (is quv-fc running?)");
+  const GetNodeInfoResponse& r = p->info;
+  std::printf("node %u: %s\n", fc_node, node_name(r).c_str());
+  std::printf("software: %s\n", software_version(r.software_version).c_str());
+  std::printf("unique_id: %s\n", unique_id_hex(r).c_str());
+  std::printf("health=%s mode=%s uptime=%us vendor_status=0x%04x\n", health_name(r.status.health),
+              uavcan_mode_name(r.status.mode), unsigned(r.status.uptime_sec), unsigned(r.status.vendor_specific_status_code));
+  return 0;
+}
+
+// Listens for NodeStatus for listen_s; asks each node heard for its name at once, and waits up to
+// `timeout_s` after the listening for the last answers.
+int print_nodes(Link& link, double listen_s, double timeout_s) {
+  const uint64_t listen_end = link.now_us() + uint64_t(listen_s * 1e6);
+  std::map<uint8_t, uint64_t> asked;  // node -> when we last asked
+  auto ask_new = [&] {
+    for (const auto& [id, p] : link.peers())
+      if (!p.info_known && (!asked.count(id) || link.now_us() - asked[id] >= 1'000'000)) {
+        if (!link.ask_node_info(id)) return false;
+        asked[id] = link.now_us();
+      }
+    return true;
+  };
+  while (link.now_us() < listen_end && !hal::stop_requested()) {
+    link.pump(20);
+    if (!ask_new()) return fail(1, "could not send a GetNodeInfo request");
+  }
+  if (link.peers().empty()) return fail(1, "no NodeStatus heard within " + std::to_string(listen_s) + " s");
+  const uint64_t answers_end = link.now_us() + uint64_t(timeout_s * 1e6);
+  auto all_known = [&] {
+    for (const auto& [id, p] : link.peers())
+      if (!p.info_known) return false;
+    return true;
+  };
+  while (!all_known() && link.now_us() < answers_end && !hal::stop_requested()) {
+    link.pump(20);
+    if (!ask_new()) return fail(1, "could not send a GetNodeInfo request");
+  }
+  std::printf("%-4s %-8s %-15s %10s  %s\n", "node", "health", "mode", "uptime_s", "name");
+  for (const auto& [id, p] : link.peers())
+    std::printf("%-4u %-8s %-15s %10u  %s\n", id, health_name(p.status.health), uavcan_mode_name(p.status.mode),
+                unsigned(p.status.uptime_sec), p.info_known ? node_name(p.info).c_str() : "(no GetNodeInfo answer)");
+  return 0;
 }
 
 bool parse_kind(const std::string& name, uint8_t& kind) {
@@ -189,6 +321,11 @@ int run(int argc, char** argv) {
   auto* sp = app.add_subcommand("setpoints", "stream quv.TrajectorySetpoint from a CSV at its own times (real time)");
   sp->add_option("--csv", csv, "header t,xi,eta,zeta and optionally v_xi,v_eta,v_zeta,a_xi,a_eta,a_zeta")->required();
   auto* status = app.add_subcommand("status", "print the flight controller's status once");
+  auto* info = app.add_subcommand("info", "ask the flight controller who it is (GetNodeInfo): name, version, unique ID");
+  double listen_s = 2.0;
+  auto* nodes = app.add_subcommand("nodes", "list the nodes heard on the bus (NodeStatus), each with its GetNodeInfo name");
+  nodes->add_option("--listen", listen_s, "how long to listen for NodeStatus, s")->check(cli::positive_finite())
+      ->capture_default_str();
   if (const int rc = cli::parse(app, argc, argv, "quv-cmd"); rc >= 0) return rc;
 
   uint8_t kind = 0;
@@ -208,6 +345,8 @@ int run(int argc, char** argv) {
   const std::unique_ptr<hal::HostCanPort> can = hal::open_can_port(iface);
   if (!can->ok()) return fail(1, can->error());
   Link link(*can, uint8_t(node_id), uint8_t(fc_node));
+  if (*info) return print_node_info(link, uint8_t(fc_node), timeout_s);
+  if (*nodes) return print_nodes(link, listen_s, timeout_s);
   if (!*sp && !wait_for_fc(link, timeout_s))
     return fail(1, "no NodeStatus from flight controller " + std::to_string(fc_node) + " within " +
                        std::to_string(timeout_s) + " s (is quv-fc running on " + iface + "?)");

@@ -4,6 +4,8 @@
 #include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/log_message.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
+#include "quv/dronecan/services/get_node_info.hpp"
+#include "quv/dronecan/services/restart_node.hpp"
 #include "quv/fw/text_line.hpp"
 
 namespace quv::fw {
@@ -32,6 +34,8 @@ FcNode::FcNode(hal::CanPort& port, const FcConfig& cfg)
   node_.subscribe<ArmCommand>();
   node_.subscribe<EscStatus>();
   node_.subscribe<NodeStatus>();  // the other nodes' heartbeats: counted, so they are not "unknown"
+  node_.serve<GetNodeInfoRequest>();
+  node_.serve<RestartNodeRequest>();
 }
 
 int FcNode::poll(uint64_t now_us) {
@@ -85,6 +89,13 @@ int FcNode::poll(uint64_t now_us) {
         }
         break;
       }
+      // Services: the only requests registered, so their IDs (1, 5) cannot be a message's here.
+      case GetNodeInfoRequest::kDataTypeId:
+        decoded = answer_node_info(t, now_us);
+        break;
+      case RestartNodeRequest::kDataTypeId:
+        decoded = answer_restart(t);
+        break;
       default:
         decoded = true;
         ++counters_.unexpected_type;
@@ -205,9 +216,10 @@ bool step_on_navigation(FcNode& node, uint64_t& now_us) {
   return true;
 }
 
-void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
+NodeStatus FcNode::node_status(uint64_t now_us, const StepOutput& last) const {
   NodeStatus s;
-  s.uptime_sec = static_cast<uint32_t>((now_us - boot_us_) / 1000000);
+  // Before the first tick (a GetNodeInfo then) there is no boot time yet: uptime 0.
+  s.uptime_sec = booted_ ? static_cast<uint32_t>((now_us - boot_us_) / 1000000) : 0;
   const bool failsafe = is_failsafe(fc_.mode());
   const bool warning = fc_.holding_last_setpoint() || fc_.surfacing() || overrun_streak_ >= kOverrunStreak ||
                        (last.controller_ran && (last.control_flags & kCtrlRejected)) ||
@@ -215,7 +227,11 @@ void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
   s.health = failsafe ? NodeStatus::kHealthError : (warning ? NodeStatus::kHealthWarning : NodeStatus::kHealthOk);
   s.mode = NodeStatus::kModeOperational;
   s.vendor_specific_status_code = fc_status_code(fc_, last, now_us);
-  node_.publish(s, kPrioNodeStatus);
+  return s;
+}
+
+void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
+  node_.publish(node_status(now_us, last), kPrioNodeStatus);
   last_status_us_ = now_us;
   status_sent_ = true;
   ++statuses_sent_;

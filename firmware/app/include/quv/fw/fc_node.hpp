@@ -6,9 +6,11 @@
 #include <cstdint>
 
 #include "quv/dronecan/messages/esc_raw_command.hpp"
+#include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/fw/boot_report.hpp"
 #include "quv/fw/flight_controller.hpp"
+#include "quv/fw/unique_id.hpp"
 #include "quv/hal/dronecan_node.hpp"
 
 namespace quv::fw {
@@ -17,6 +19,7 @@ namespace quv::fw {
 inline constexpr uint8_t kPrioEscCommand = 4;
 inline constexpr uint8_t kPrioNodeStatus = 31;
 inline constexpr uint8_t kPrioLogMessage = 30;
+// Service responses go out at the priority of their request (the client's choice).
 
 /// NodeStatus.vendor_specific_status_code of the flight controller:
 ///   bits 0-2 FlightMode, bit 3 nav fresh, bit 4 setpoint fresh, bit 5 holding the last setpoint,
@@ -31,6 +34,9 @@ struct FcNodeCounters {
   uint32_t peer_restarts = 0;        // of them, showing a restart (uptime gone back)
   uint32_t undecodable = 0;          // a complete transfer whose payload did not decode
   uint32_t unexpected_type = 0;      // subscribed but not handled (none today)
+  uint32_t node_info_requests = 0;   // uavcan.protocol.GetNodeInfo requests answered
+  uint32_t restart_requests = 0;     // uavcan.protocol.RestartNode requests, answered ok or not
+  uint32_t restarts_refused = 0;     // of them, refused: armed, or a wrong magic number
   uint32_t loop_overruns = 0;        // control periods the board's loop started late (report_overrun)
   uint32_t overrun_streaks = 0;      // of them, kOverrunStreak or more in a row
 };
@@ -70,6 +76,14 @@ class FcNode {
   }
   static constexpr uint32_t kOverrunStreak = 10;
 
+  /// The board's 16-byte unique ID, reported in GetNodeInfo (all zeros until set: "unknown").
+  void set_unique_id(const uint8_t (&id)[kUniqueIdLen]) {
+    for (size_t i = 0; i < kUniqueIdLen; ++i) unique_id_[i] = id[i];
+  }
+  /// A RestartNode request was accepted (disarmed, right magic number) and answered ok: the
+  /// board's loop should stop (shutdown()) and restart the program or the MCU. Stays set.
+  bool restart_requested() const { return restart_requested_; }
+
   const FlightController& controller() const { return fc_; }
   const hal::DronecanNode& node() const { return node_; }
   const FcNodeCounters& counters() const { return counters_; }
@@ -78,7 +92,13 @@ class FcNode {
   uint64_t last_nav_stamp_us() const { return last_nav_stamp_us_; }
 
  private:
+  dronecan::NodeStatus node_status(uint64_t now_us, const StepOutput& last) const;
   void send_node_status(uint64_t now_us, const StepOutput& last);
+  // Out of line and cold (fc_node_services.cpp): the message path of poll() is one switch, and a
+  // GetNodeInfo response and its payload (some 400 bytes of stack more on the MCU) live only in
+  // their own frame.
+  [[gnu::noinline, gnu::cold]] bool answer_node_info(const dronecan::RxTransfer& request, uint64_t now_us);
+  [[gnu::noinline, gnu::cold]] bool answer_restart(const dronecan::RxTransfer& request);
   void send_boot_log();
   void send_failsafe_log();
   void send_surfacing_log();
@@ -111,6 +131,8 @@ class FcNode {
   uint32_t statuses_at_alive_ = 0;  // statuses_sent_ when keep_alive last looked ...
   uint64_t alive_wall_us_ = 0;      // ... and the time it did, on its clock
   bool alive_started_ = false;
+  bool restart_requested_ = false;
+  uint8_t unique_id_[kUniqueIdLen] = {};
 };
 
 /// One round of the lockstep schedule, where the plant's time is the node's (host-in-the-loop,
