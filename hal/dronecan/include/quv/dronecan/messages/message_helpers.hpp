@@ -42,12 +42,13 @@ template <class T> constexpr DataTypeRegistration registration_capped(std::uint1
   return DataTypeRegistration{T::kDataTypeId, T::kSignature, len, kind_of<T>};
 }
 
-/// Serialises msg into `payload` and describes the message transfer; false if it does not
-/// encode. The frames then come from TransferFrames, one at a time.
+/// Serialises msg into `payload` and describes its transfer, of T's kind (a message, or a
+/// service request or response to destination_node_id); false if it does not encode. The one
+/// place a transfer is filled in: make_transfer and make_service_transfer both come here.
 template <class T>
-bool make_transfer(const T& msg, std::uint8_t priority, std::uint8_t source_node_id, std::uint8_t transfer_id,
-                   std::uint8_t (&payload)[payload_buffer_len<T>], MessageTransfer& t) {
-  static_assert(kind_of<T> == TransferKind::kMessage, "a service type: make_service_transfer (service_helpers.hpp)");
+bool describe_transfer(const T& msg, std::uint8_t priority, std::uint8_t source_node_id,
+                       std::uint8_t destination_node_id, std::uint8_t transfer_id,
+                       std::uint8_t (&payload)[payload_buffer_len<T>], TxTransfer& t) {
   std::size_t len = 0;
   if (!encode(msg, payload, sizeof payload, len)) return false;
   t.priority = priority;
@@ -57,9 +58,18 @@ bool make_transfer(const T& msg, std::uint8_t priority, std::uint8_t source_node
   t.transfer_id = transfer_id;
   t.payload = payload;
   t.payload_len = len;
-  t.kind = TransferKind::kMessage;
-  t.destination_node_id = 0;
+  t.kind = kind_of<T>;
+  t.destination_node_id = destination_node_id;
   return true;
+}
+
+/// Serialises msg into `payload` and describes the message transfer; false if it does not
+/// encode. The frames then come from TransferFrames, one at a time.
+template <class T>
+bool make_transfer(const T& msg, std::uint8_t priority, std::uint8_t source_node_id, std::uint8_t transfer_id,
+                   std::uint8_t (&payload)[payload_buffer_len<T>], MessageTransfer& t) {
+  static_assert(kind_of<T> == TransferKind::kMessage, "a service type: make_service_transfer (service_helpers.hpp)");
+  return describe_transfer(msg, priority, source_node_id, 0, transfer_id, payload, t);
 }
 
 /// Serialises msg and splits it into frames (out must hold frame_count_for_payload(T::kMaxPayloadLen)).

@@ -35,18 +35,7 @@ bool make_service_transfer(const T& msg, std::uint8_t priority, std::uint8_t sou
                            std::uint8_t destination_node_id, std::uint8_t transfer_id,
                            std::uint8_t (&payload)[payload_buffer_len<T>], TxTransfer& t) {
   static_assert(is_service(kind_of<T>), "a message type: make_transfer (message_helpers.hpp)");
-  std::size_t len = 0;
-  if (!encode(msg, payload, T::kMaxPayloadLen, len)) return false;
-  t.priority = priority;
-  t.data_type_id = T::kDataTypeId;
-  t.signature = T::kSignature;
-  t.source_node_id = source_node_id;
-  t.transfer_id = transfer_id;
-  t.payload = payload;
-  t.payload_len = len;
-  t.kind = kind_of<T>;
-  t.destination_node_id = destination_node_id;
-  return true;
+  return describe_transfer(msg, priority, source_node_id, destination_node_id, transfer_id, payload, t);
 }
 
 /// The response to `request`, a received request of the same service: from local_node_id to the
