@@ -9,7 +9,7 @@
 #include "quv/control/allocation.hpp"
 #include "quv/cortex_m/semihosting.hpp"
 #include "quv/cortex_m/startup.hpp"
-#include "quv/cortex_m/text_line.hpp"
+#include "quv/fw/text_line.hpp"
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/message_helpers.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
@@ -109,9 +109,10 @@ Spread spread(uint32_t* v, uint32_t n) {
 
 void print(const char* name, uint32_t* v, uint32_t n) {
   const Spread s = spread(v, n);
-  cortex_m::TextLine line;
-  line << name << ": " << s.min << " " << s.median << " " << s.max << " instructions\n";
-  sh::write0(line.c_str());
+  char text[160];
+  fw::TextLine(text, sizeof text).text(name).text(": ").dec(s.min).text(" ").dec(s.median).text(" ").dec(s.max)
+      .text(" instructions\n");
+  sh::write0(text);
 }
 
 uint32_t g_receive[kMaxStates], g_tick[kMaxStates], g_full[kMaxStates], g_law[kMaxStates], g_alloc[kMaxStates],
@@ -194,20 +195,18 @@ int main() {
   }
 
   const uint32_t steps = n - 1;
-  cortex_m::TextLine line;
-  line << "insn-bench: " << steps << " helix steps, counter overhead " << counter.overhead()
-       << " instructions (subtracted), RawCommand checksum ";
-  line.hex(checksum) << "\n";
-  sh::write0(line.c_str());
+  char text[160];
+  fw::TextLine(text, sizeof text).text("insn-bench: ").dec(steps).text(" helix steps, counter overhead ")
+      .dec(counter.overhead()).text(" instructions (subtracted), RawCommand checksum ").hex(checksum).text("\n");
+  sh::write0(text);
   print("receive (8 NavigationState frames, decode)", g_receive, steps);
   print("law (reference, outer law, NITSMC)", g_law, steps);
   print("allocation", g_alloc, steps);
   print("encode (RawCommand, one frame)", g_encode, steps);
   print("tick (step and send)", g_tick, steps);
-  line.clear();
-  line << "stack: " << cortex_m::stack_high_water_bytes() << " of " << cortex_m::stack_size_bytes()
-       << " bytes used\n";
-  sh::write0(line.c_str());
+  fw::TextLine(text, sizeof text).text("stack: ").dec(uint32_t(cortex_m::stack_high_water_bytes())).text(" of ")
+      .dec(uint32_t(cortex_m::stack_size_bytes())).text(" bytes used\n");
+  sh::write0(text);
   print("full step", g_full, steps);
   sh::exit(0);
 }

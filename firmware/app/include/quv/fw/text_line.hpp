@@ -1,8 +1,8 @@
 #pragma once
 // A line of text appended into a caller's fixed buffer, NUL-terminated, silently cut at its end:
-// the texts the node puts in LogMessages (no printf, no heap, the same on the MCU). Out of line
-// on purpose: at -O3 every inlined call unrolls its loops, and the texts are far off the step's
-// path (describe_failsafe alone was 10 KB of flash inlined, against under 1 KB now).
+// the texts the node puts in LogMessages and the measurement image prints (no printf, no heap,
+// the same on the MCU). Out of line on purpose: at -O3 every inlined call unrolls its loops, and
+// the texts are far off the step's path (describe_failsafe alone was 10 KB of flash inlined).
 #include <cstddef>
 #include <cstdint>
 
