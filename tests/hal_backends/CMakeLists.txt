@@ -14,7 +14,11 @@ target_link_libraries(test_hal_backends PRIVATE quv_hal_loopback quv_hal_candump
 
 add_executable(test_socketcan_port test_socketcan_port.cpp)
 target_link_libraries(test_socketcan_port PRIVATE quv_hal_socketcan GTest::gtest_main)
-target_link_options(test_socketcan_port PRIVATE -static)
+# Static for the bare VM; a sanitizer build cannot link statically (its runtime is a shared
+# library, which tools/vcan-vm.sh copies into the VM with the binary).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  target_link_options(test_socketcan_port PRIVATE -static)
+endif()
 
 # The whole binary in one VM boot (a few seconds warm; a cold cache about 20-30 s).
 add_test(NAME socketcan.port

@@ -107,7 +107,7 @@ class RawSocket {
     can_frame f{};
     f.can_id = id;
     f.can_dlc = static_cast<uint8_t>(data.size());
-    std::memcpy(f.data, data.data(), data.size());
+    if (!data.empty()) std::memcpy(f.data, data.data(), data.size());  // data() may be null
     return write(s_, &f, sizeof f) == static_cast<ssize_t>(sizeof f);
   }
   // Reads one frame within timeout_ms; returns its size (CAN_MTU/CANFD_MTU) or -1. drops gets

@@ -19,7 +19,7 @@ hal::CanFrame frame(uint32_t id, bool extended, std::vector<uint8_t> data, bool 
   f.extended = extended;
   f.rtr = rtr;
   f.len = static_cast<uint8_t>(data.size());
-  std::memcpy(f.data, data.data(), data.size());
+  if (!data.empty()) std::memcpy(f.data, data.data(), data.size());  // data() may be null
   return f;
 }
 

@@ -23,7 +23,7 @@ CanFrame frame(uint32_t id, bool extended, std::vector<uint8_t> data) {
   f.id = id;
   f.extended = extended;
   f.len = static_cast<uint8_t>(data.size());
-  std::memcpy(f.data, data.data(), data.size());
+  if (!data.empty()) std::memcpy(f.data, data.data(), data.size());  // data() may be null
   return f;
 }
 

@@ -3,7 +3,9 @@
 # (software emulation; a few seconds once its cache is warm, see tools/vcan-vm/README.md).
 # Test binaries that go into the VM are linked statically: the guest is a bare busybox rootfs.
 add_executable(vcan_can_echo can_echo.cpp)
-target_link_options(vcan_can_echo PRIVATE -static)
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")  # a sanitizer runtime cannot be linked statically
+  target_link_options(vcan_can_echo PRIVATE -static)
+endif()
 
 add_test(NAME socketcan.vm_can_echo
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/vcan-vm.sh
