@@ -63,6 +63,34 @@ TEST(TransferIdTable, CountsEachKeyFromZeroModulo32) {
   EXPECT_EQ(id, 40 % 32) << "known keys still count when full";
 }
 
+TEST(TransferIdTable, NewKeysStartWhereToldOldKeysCountOn) {
+  TransferIdTable<4> t;
+  uint8_t id = 0;
+  ASSERT_TRUE(t.take(1, id));
+  EXPECT_EQ(id, 0);
+  t.start_new_keys_at(37);  // mod 32: 5
+  ASSERT_TRUE(t.take(1, id));
+  EXPECT_EQ(id, 1) << "a key already counting goes on";
+  ASSERT_TRUE(t.take(2, id));
+  EXPECT_EQ(id, 5);
+  ASSERT_TRUE(t.take(2, id));
+  EXPECT_EQ(id, 6);
+}
+
+// A node told to start its transfer IDs at 9 sends its first message with transfer ID 9 (the
+// tail byte's low 5 bits; a single frame: SOT and EOT set, toggle 0).
+TEST(DronecanNode, TransferIdsStartWhereTold) {
+  Bus b;
+  b.tool.start_transfer_ids_at(9);
+  ASSERT_TRUE(b.tool.publish(NodeStatus{}, kPrio));
+  hal::CanFrame f;
+  ASSERT_TRUE(b.spy.receive(f));
+  EXPECT_EQ(f.data[f.len - 1], 0xC0 | 9);
+  ASSERT_TRUE(b.tool.publish(NodeStatus{}, kPrio));
+  ASSERT_TRUE(b.spy.receive(f));
+  EXPECT_EQ(f.data[f.len - 1], 0xC0 | 10);
+}
+
 TEST(TransferIdTable, RequestKeysSeparateServiceAndServer) {
   EXPECT_EQ(service_request_key(1, 10), 0x010A);
   EXPECT_EQ(service_request_key(5, 127), 0x057F);

@@ -60,6 +60,10 @@ struct PeerInfo {
 class Link {
  public:
   Link(hal::HostCanPort& can, uint8_t node_id, uint8_t fc_node) : can_(can), node_(can, node_id), fc_node_(fc_node) {
+    // Transfer IDs from the clock, one step per 65.5 ms: 32 steps span the 2 s in which the
+    // flight controller takes a repeated ID from us for a duplicate, so a run right after the
+    // last one does not start where that one did.
+    node_.start_transfer_ids_at(static_cast<uint8_t>((clock_.now_us() >> 16) & 31u));
     node_.subscribe<NodeStatus>();
     node_.accept_responses<GetNodeInfoResponse>();
   }

@@ -41,6 +41,13 @@ class BasicDronecanNode : private TransferIdTable<kRequestTargets> {
 
   uint8_t node_id() const { return node_id_; }
 
+  /// Messages and requests of types not sent yet start at transfer ID `first` (mod 32) instead
+  /// of 0 (TransferIdTable::start_new_keys_at: for programs that run briefly and often).
+  void start_transfer_ids_at(uint8_t first) {
+    message_tids_.start_new_keys_at(first);
+    RequestTids::start_new_keys_at(first);
+  }
+
   /// Receive messages of type T from now on. False if the receiver's table is full.
   template <class T> bool subscribe() {
     static_assert(dronecan::kind_of<T> == dronecan::TransferKind::kMessage, "a service type: serve<Request>() or "
