@@ -2,8 +2,6 @@
 // adapter (hal/host_port). The same app code (firmware/app) runs on the MCU; this file only
 // supplies the port, the clock and the loop.
 #include <CLI/CLI.hpp>
-
-#include "quv/cli/cli_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "quv/cli/cli_support.hpp"
 #include "quv/fw/fc_node.hpp"
 #include "quv/fw/unique_id.hpp"
 #include "quv/hal/candump_log.hpp"

@@ -6,8 +6,6 @@
 // period only after the flight controller has answered the last navigation state with an ESC
 // command, so a run is deterministic and as fast as the bus allows.
 #include <CLI/CLI.hpp>
-
-#include "quv/cli/cli_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "quv/cli/cli_support.hpp"
 #include "quv/hal/candump_log.hpp"
 #include "quv/hal/host_can_port.hpp"
 #include "quv/hal/posix_time.hpp"
@@ -96,7 +95,6 @@ int main(int argc, char** argv) {
   cfg.actuators = ActuatorKind::Thrusters;
   cfg.esc_command_timeout_s = esc_timeout_s;
   if (std::string err = validate(cfg); !err.empty()) return fail(2, err);
-  if (!(esc_status_hz > 0) || !std::isfinite(esc_status_hz)) return fail(2, "--esc-status-hz must be positive");
   SimParams params;
   if (!params_file.empty())
     if (std::string err = load_params_file(params_file, params); !err.empty()) return fail(2, err);
@@ -129,20 +127,27 @@ int main(int argc, char** argv) {
   const uint64_t esc_period_us = uint64_t(std::llround(1e6 / esc_status_hz));
   const uint64_t end_us = duration_s > 0 ? uint64_t(std::llround(duration_s * 1e6)) : UINT64_MAX;
   RunResult run;
+  uint64_t t_us = 0, next_esc_us = 0, next_status_us = 0;
+  // NodeStatus at 1 Hz of simulated time or of wall time, whichever comes first: in lockstep
+  // either can run ahead (before the start simulated time stands still), and DroneCAN tools call
+  // a node offline after 3 s of their clock.
+  uint64_t next_status_wall_us = 0;
+  auto heartbeat = [&](uint64_t sim_us) {
+    if (sim_us < next_status_us && wall.now_us() < next_status_wall_us) return;
+    node.publish_node_status(sim_us);
+    next_status_us = sim_us + 1'000'000;
+    next_status_wall_us = wall.now_us() + 1'000'000;
+  };
 
   // Before the start: time stands at 0 and the navigation state is repeated, so the flight
   // controller can be armed against a fresh state.
   if (start_on_arm) {
     const uint64_t give_up = wall.now_us() + 120'000'000;
-    uint64_t next_heartbeat = 0;
     while (!fc_armed(node.fc_mode())) {
       if (hal::stop_requested()) return fail(1, "stopped before the flight controller armed");
       if (wall.now_us() > give_up) return fail(1, "the flight controller did not arm within 120 s");
       node.publish_nav(0);
-      if (wall.now_us() >= next_heartbeat) {  // 1 Hz of wall time while simulated time stands still
-        node.publish_node_status(0);
-        next_heartbeat = wall.now_us() + 1'000'000;
-      }
+      heartbeat(0);
       const uint64_t until = wall.now_us() + 20'000;
       while (wall.now_us() < until) {
         hal::wait_readable(can->native_handle(), 5);
@@ -157,17 +162,8 @@ int main(int argc, char** argv) {
   }
 
   int rc = 0;
-  uint64_t t_us = 0, next_esc_us = 0, next_status_us = 0;
   const uint64_t wall_start = wall.now_us();
-  // NodeStatus at 1 Hz of simulated time or of wall time, whichever comes first: in lockstep
-  // either can run ahead, and DroneCAN tools call a node offline after 3 s of their clock.
-  uint64_t next_status_wall_us = wall_start;
-  auto heartbeat = [&](uint64_t sim_us) {
-    if (sim_us < next_status_us && wall.now_us() < next_status_wall_us) return;
-    node.publish_node_status(sim_us);
-    next_status_us = sim_us + 1'000'000;
-    next_status_wall_us = wall.now_us() + 1'000'000;
-  };
+  next_status_us = next_status_wall_us = 0;  // the run's first period says so at once
   while (!hal::stop_requested() && t_us <= end_us) {
     sim.set(t_us);
     if (!lockstep) {  // real time: wait for this period's start on the wall clock

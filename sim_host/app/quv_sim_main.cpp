@@ -1,8 +1,6 @@
 // quv-sim: the scenario runner. Runs the paper's scenarios in one process (plant + controller),
 // compares the two inner loops, and replays recorded inputs open-loop.
 #include <CLI/CLI.hpp>
-
-#include "quv/cli/cli_support.hpp"
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +10,7 @@
 #include <string>
 
 #include "plots.hpp"
+#include "quv/cli/cli_support.hpp"
 #include "quv/sim/metrics.hpp"
 #include "quv/sim/paper_report.hpp"
 #include "quv/sim/params_json.hpp"
@@ -89,6 +88,16 @@ std::string write_text(const std::string& path, const std::string& text) {
   return out.fail() ? "cannot write " + path : "";
 }
 
+// A run (or replay) whose state left the physical range at t_s: status 1, what to check, and
+// where the trajectory up to there is.
+int fail_diverged(const char* what, double t_s, const char* check, const std::string& path) {
+  char when[32];
+  std::snprintf(when, sizeof when, "%.3f", t_s);
+  return fail(kExitRunError, std::string("the ") + what + " diverged at t = " + when +
+                                 " s (the vehicle's state is no longer finite or physical; check the " + check + "); " +
+                                 path + " holds it up to there");
+}
+
 // One closed-loop run into `dir`: trajectory.csv, summary.json and (unless disabled) the plots.
 int run_into(const RunConfig& cfg, const SimParams& params, const std::string& dir, bool plots, nlohmann::json* summary) {
   if (std::string err = make_dir(dir); !err.empty()) return fail(kExitRunError, err);
@@ -106,13 +115,7 @@ int run_into(const RunConfig& cfg, const SimParams& params, const std::string& d
   if (std::string err = write_trajectory_csv(dir + "/trajectory.csv", run); !err.empty()) return fail(kExitRunError, err);
   if (std::string err = write_json(dir + "/summary.json", doc); !err.empty()) return fail(kExitRunError, err);
   if (summary) *summary = doc;
-  if (run.diverged()) {
-    char when[32];
-    std::snprintf(when, sizeof when, "%.3f", run.diverged_at_s);
-    return fail(kExitRunError, std::string("the run diverged at t = ") + when +
-                                   " s (the vehicle's state is no longer finite or physical; check the parameters); " + dir +
-                                   "/trajectory.csv holds it up to there");
-  }
+  if (run.diverged()) return fail_diverged("run", run.diverged_at_s, "parameters", dir + "/trajectory.csv");
   if (run.rejected_steps > 0)
     std::cerr << "quv-sim: warning: the controller rejected " << run.rejected_steps
               << " control steps (zero output); see the flags column of trajectory.csv\n";
@@ -252,13 +255,8 @@ int run(int argc, char** argv) {
   const std::string path = replay_out + "/trajectory.csv";
   const std::vector<ReplaySample> samples = replay_inputs(plant, x0, rows, replay_dt);
   if (std::string err = write_replay_csv(path, samples); !err.empty()) return fail(kExitRunError, err);
-  if (samples.size() < size_t(std::floor(replay_samples - 1.0 + 1e-9)) + 1) {
-    char when[32];
-    std::snprintf(when, sizeof when, "%.3f", samples.empty() ? rows.front().t_s : samples.back().t_s + replay_dt);
-    return fail(kExitRunError, std::string("the replay diverged at t = ") + when +
-                                   " s (the vehicle's state is no longer finite or physical; check the inputs); " + path +
-                                   " holds it up to there");
-  }
+  if (samples.size() < size_t(std::floor(replay_samples - 1.0 + 1e-9)) + 1)
+    return fail_diverged("replay", samples.empty() ? rows.front().t_s : samples.back().t_s + replay_dt, "inputs", path);
   std::cout << "wrote " << path << "\n";
   return 0;
 }

@@ -5,12 +5,11 @@
 // (SOF 1, arbitration 32, control 6, data 8n, CRC 16, ACK 2, EOF 7, IFS 3), and at most
 // floor((53 + 8n) / 4) stuff bits over the 54 + 8n bits from SOF to the CRC (worst case).
 #include <CLI/CLI.hpp>
-
-#include "quv/cli/cli_support.hpp"
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "quv/cli/cli_support.hpp"
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/message_helpers.hpp"

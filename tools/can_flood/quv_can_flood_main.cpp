@@ -3,13 +3,12 @@
 // On CAN the flight's frames win arbitration against them; what is tested is that the receivers
 // drop them cheaply and lose nothing they need.
 #include <CLI/CLI.hpp>
-
-#include "quv/cli/cli_support.hpp"
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include "quv/cli/cli_support.hpp"
 #include "quv/dronecan/can_id.hpp"
 #include "quv/hal/host_can_port.hpp"
 #include "quv/hal/posix_time.hpp"

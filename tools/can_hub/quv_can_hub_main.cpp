@@ -5,8 +5,6 @@
 //
 //   quv-can-hub --listen /tmp/quv-bus.sock [--connect slcan:unix:/tmp/qemu-uart.sock] [--log FILE]
 #include <CLI/CLI.hpp>
-
-#include "quv/cli/cli_support.hpp"
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -20,6 +18,7 @@
 #include <vector>
 
 #include "can_hub.hpp"
+#include "quv/cli/cli_support.hpp"
 #include "quv/hal/candump_log.hpp"
 #include "quv/hal/fd_stream.hpp"
 #include "quv/hal/host_can_port.hpp"

@@ -4,8 +4,6 @@
 // confirms an arm or disarm by the mode the flight controller reports in its NodeStatus,
 // never by assuming the command was taken.
 #include <CLI/CLI.hpp>
-
-#include "quv/cli/cli_support.hpp"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "quv/cli/cli_support.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"

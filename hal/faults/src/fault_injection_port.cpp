@@ -57,21 +57,21 @@ void FaultInjectionPort::enqueue(const CanFrame& in, uint64_t now_us) {
   if (release < last_release_us_) release = last_release_us_;
   last_release_us_ = release;
   const bool twice = random_.uniform() < faults_.duplicate;
-  if (holding_) {  // the held frame goes after this one
-    push(f, release);
-    if (twice) push(f, release), ++counters_.duplicated;
-    push(held_, release);
-    holding_ = false;
-    return;
-  }
-  if (random_.uniform() < faults_.reorder) {
+  if (!holding_ && random_.uniform() < faults_.reorder) {  // to go after the next frame
     held_ = f;
     holding_ = true;
     ++counters_.reordered;
     return;
   }
   push(f, release);
-  if (twice) push(f, release), ++counters_.duplicated;
+  if (twice) {
+    push(f, release);
+    ++counters_.duplicated;
+  }
+  if (holding_) {  // the frame held back goes after this one
+    push(held_, release);
+    holding_ = false;
+  }
 }
 
 void FaultInjectionPort::take_from_inner(uint64_t now_us) {

@@ -36,38 +36,32 @@ bool read_number(const std::string& text, double& v) {
     return false;
   }
 }
+
+// A validator that takes finite numbers for which `ok` holds; `want` completes "is not a ...".
+template <class Ok> CLI::Validator finite_number(Ok ok, const std::string& want, const std::string& name) {
+  return CLI::Validator(
+      [ok, want](std::string& text) -> std::string {
+        double v = 0;
+        if (!read_number(text, v) || !std::isfinite(v) || !ok(v)) return "'" + text + "' is not a " + want;
+        return {};
+      },
+      name);
+}
+
 }  // namespace
 
 CLI::Validator finite_range(double lo, double hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& text) -> std::string {
-        double v = 0;
-        if (!read_number(text, v) || !std::isfinite(v) || v < lo || v > hi)
-          return "'" + text + "' is not a finite number in [" + CLI::detail::to_string(lo) + ", " +
-                 CLI::detail::to_string(hi) + "]";
-        return {};
-      },
-      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+  const std::string range = "[" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+  return finite_number([lo, hi](double v) { return v >= lo && v <= hi; }, "finite number in " + range,
+                       "FINITE in " + range);
 }
 
 CLI::Validator positive_finite() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double v = 0;
-        if (!read_number(text, v) || !std::isfinite(v) || !(v > 0)) return "'" + text + "' is not a finite positive number";
-        return {};
-      },
-      "POSITIVE");
+  return finite_number([](double v) { return v > 0; }, "finite positive number", "POSITIVE");
 }
 
 CLI::Validator non_negative_finite() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double v = 0;
-        if (!read_number(text, v) || !std::isfinite(v) || v < 0) return "'" + text + "' is not a finite number >= 0";
-        return {};
-      },
-      "NON-NEGATIVE");
+  return finite_number([](double v) { return v >= 0; }, "finite number >= 0", "NON-NEGATIVE");
 }
 
 int bad_usage(const char* prog, const std::string& what) {
