@@ -10,6 +10,8 @@ add_library(quv_fw_app STATIC
   app/src/flight_controller.cpp
   app/src/fc_node.cpp
   app/src/fc_node_services.cpp
+  app/src/fc_node_params.cpp
+  app/src/fc_params.cpp
   app/src/fc_version.cpp
   app/src/unique_id.cpp
 )

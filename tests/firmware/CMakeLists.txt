@@ -21,3 +21,8 @@ quv_test(test_fc_services unit test_fc_services.cpp)
 target_link_libraries(test_fc_services PRIVATE quv_fw_app quv_hal_loopback)
 target_compile_definitions(test_fc_services PRIVATE QUV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QUV_PROJECT_VERSION_MAJOR=${PROJECT_VERSION_MAJOR} QUV_PROJECT_VERSION_MINOR=${PROJECT_VERSION_MINOR})
+# The parameter table, and FcNode's GetSet and ExecuteOpcode over the loopback bus.
+quv_test(test_fc_params unit test_fc_params.cpp)
+target_link_libraries(test_fc_params PRIVATE quv_fw_app)
+quv_test(test_fc_param_services unit test_fc_param_services.cpp)
+target_link_libraries(test_fc_param_services PRIVATE quv_fw_app quv_hal_loopback)

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <string>
@@ -26,6 +27,8 @@
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
 #include "quv/dronecan/receive.hpp"
 #include "quv/dronecan/services/get_node_info.hpp"
+#include "quv/dronecan/services/param_execute_opcode.hpp"
+#include "quv/dronecan/services/param_get_set.hpp"
 #include "quv/dronecan/services/restart_node.hpp"
 #include "quv/dronecan/services/service_helpers.hpp"
 #include "quv/fw/fc_node.hpp"
@@ -302,8 +305,8 @@ class Rig {
     uint8_t& next = request_tids_[{T::kDataTypeId, src}];
     const uint8_t tid = next;
     next = uint8_t((next + 1) & 31u);
-    hal::CanFrame f[4];
-    const dronecan::TxResult r = dronecan::make_service_frames(q, prio, src, server, tid, f, 4);
+    hal::CanFrame f[dronecan::kMaxFramesPerTransfer + 1];  // one more: a request too long for the FC
+    const dronecan::TxResult r = dronecan::make_service_frames(q, prio, src, server, tid, f, std::size(f));
     EXPECT_TRUE(r.ok());
     for (size_t i = 0; i < r.frame_count; ++i) EXPECT_TRUE(send_frame(f[i]));
     return tid;
@@ -439,6 +442,9 @@ class Rig {
     dronecan::LargeReceiver rx(kTool);
     EXPECT_TRUE(rx.register_type(dronecan::registration_of<dronecan::GetNodeInfoResponse, dronecan::LargeReceiver>()));
     EXPECT_TRUE(rx.register_type(dronecan::registration_of<dronecan::RestartNodeResponse, dronecan::LargeReceiver>()));
+    EXPECT_TRUE(rx.register_type(dronecan::registration_of<dronecan::ParamGetSetResponse, dronecan::LargeReceiver>()));
+    EXPECT_TRUE(
+        rx.register_type(dronecan::registration_of<dronecan::ParamExecuteOpcodeResponse, dronecan::LargeReceiver>()));
     return rx;
   }
   void take_response_frame(const hal::CanFrame& f) {

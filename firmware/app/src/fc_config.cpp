@@ -20,5 +20,6 @@ constexpr FcConfig kDefault = make_default();
 }  // namespace
 
 FcConfig default_fc_config() { return kDefault; }
+const FcConfig& fc_config_defaults() { return kDefault; }
 
 }  // namespace quv::fw

@@ -5,6 +5,8 @@
 #include "quv/dronecan/messages/log_message.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/services/get_node_info.hpp"
+#include "quv/dronecan/services/param_execute_opcode.hpp"
+#include "quv/dronecan/services/param_get_set.hpp"
 #include "quv/dronecan/services/restart_node.hpp"
 #include "quv/fw/text_line.hpp"
 
@@ -36,6 +38,8 @@ FcNode::FcNode(hal::CanPort& port, const FcConfig& cfg)
   node_.subscribe<NodeStatus>();  // the other nodes' heartbeats: counted, so they are not "unknown"
   node_.serve<GetNodeInfoRequest>();
   node_.serve<RestartNodeRequest>();
+  node_.serve_capped<ParamGetSetRequest>(kMaxPayloadBytes);  // fc_params.hpp: every name fits
+  node_.serve<ParamExecuteOpcodeRequest>();
 }
 
 int FcNode::poll(uint64_t now_us) {
@@ -89,12 +93,18 @@ int FcNode::poll(uint64_t now_us) {
         }
         break;
       }
-      // Services: the only requests registered, so their IDs (1, 5) cannot be a message's here.
+      // Services: the only requests registered, so their IDs (1, 5, 10, 11) cannot be a message's here.
       case GetNodeInfoRequest::kDataTypeId:
         decoded = answer_node_info(t, now_us);
         break;
       case RestartNodeRequest::kDataTypeId:
         decoded = answer_restart(t);
+        break;
+      case ParamGetSetRequest::kDataTypeId:
+        decoded = answer_param(t);
+        break;
+      case ParamExecuteOpcodeRequest::kDataTypeId:
+        decoded = answer_param_opcode(t);
         break;
       default:
         decoded = true;

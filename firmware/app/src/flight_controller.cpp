@@ -65,6 +65,15 @@ bool is_armed(FlightMode m) { return m == FlightMode::Hold || m == FlightMode::T
 FlightController::FlightController(const FcConfig& cfg)
     : cfg_(cfg), law_(cfg.controller, cfg.gains), escs_(cfg.escs, cfg.thrusters), peers_(cfg.peer_offline_timeout_us) {}
 
+bool FlightController::reconfigure(const FcConfig& cfg) {
+  if (mode_ != FlightMode::Disarmed) return false;
+  cfg_ = cfg;
+  law_ = Law(cfg.controller, cfg.gains);
+  escs_.set_limits(cfg.escs);
+  peers_.set_offline_timeout(cfg.peer_offline_timeout_us);
+  return true;
+}
+
 void FlightController::on_esc_status(const dronecan::EscStatus& m, uint64_t now_us) { escs_.on_status(m, now_us); }
 
 bool FlightController::on_peer_status(uint8_t source, const dronecan::NodeStatus& m, uint64_t now_us) {

@@ -53,6 +53,13 @@ class EscMonitor {
   /// and may still be spinning down).
   void restart(uint64_t now_us);
 
+  /// New limits (a parameter set while disarmed): what the ESCs reported so far is kept, so an ESC
+  /// that has reported is still one that must keep reporting.
+  void set_limits(const EscLimits& limits) {
+    limits_ = limits;
+    update_quiet_until();
+  }
+
   /// Bit i set: ESC i has reported since boot.
   uint8_t seen_mask() const;
 

@@ -69,5 +69,7 @@ struct FcConfig {
 
 /// The paper's vehicle and gains, four T200-class thrusters.
 FcConfig default_fc_config();
+/// The same defaults, read in place (constant data: in flash on the MCU).
+const FcConfig& fc_config_defaults();
 
 }  // namespace quv::fw

@@ -10,6 +10,7 @@
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/fw/boot_report.hpp"
 #include "quv/fw/flight_controller.hpp"
+#include "quv/fw/param_store.hpp"
 #include "quv/fw/unique_id.hpp"
 #include "quv/hal/dronecan_node.hpp"
 
@@ -37,6 +38,11 @@ struct FcNodeCounters {
   uint32_t node_info_requests = 0;   // uavcan.protocol.GetNodeInfo requests answered
   uint32_t restart_requests = 0;     // uavcan.protocol.RestartNode requests, answered ok or not
   uint32_t restarts_refused = 0;     // of them, refused: armed, or a wrong magic number
+  uint32_t param_requests = 0;       // uavcan.protocol.param.GetSet requests answered
+  uint32_t param_sets = 0;           // of them, with a value to set ...
+  uint32_t param_sets_refused = 0;   // ... not taken: armed, or the value's type or range
+  uint32_t opcode_requests = 0;      // uavcan.protocol.param.ExecuteOpcode requests answered
+  uint32_t opcodes_refused = 0;      // of them, answered not ok: armed, no store, unknown, store failed
   uint32_t loop_overruns = 0;        // control periods the board's loop started late (report_overrun)
   uint32_t overrun_streaks = 0;      // of them, kOverrunStreak or more in a row
 };
@@ -80,6 +86,12 @@ class FcNode {
   void set_unique_id(const uint8_t (&id)[kUniqueIdLen]) {
     for (size_t i = 0; i < kUniqueIdLen; ++i) unique_id_[i] = id[i];
   }
+  /// Where ExecuteOpcode saves and erases the parameters; without one (null, the default) both
+  /// are answered not ok. Not owned.
+  void set_param_store(ParamStore* store) { param_store_ = store; }
+  /// The configuration now: the build's, with the parameters set over the bus since the start.
+  const FcConfig& config() const { return cfg_; }
+
   /// A RestartNode request was accepted (disarmed, right magic number) and answered ok: the
   /// board's loop should stop (shutdown()) and restart the program or the MCU. Stays set.
   bool restart_requested() const { return restart_requested_; }
@@ -99,6 +111,9 @@ class FcNode {
   // their own frame.
   [[gnu::noinline, gnu::cold]] bool answer_node_info(const dronecan::RxTransfer& request, uint64_t now_us);
   [[gnu::noinline, gnu::cold]] bool answer_restart(const dronecan::RxTransfer& request);
+  // fc_node_params.cpp
+  [[gnu::noinline, gnu::cold]] bool answer_param(const dronecan::RxTransfer& request);
+  [[gnu::noinline, gnu::cold]] bool answer_param_opcode(const dronecan::RxTransfer& request);
   void send_boot_log();
   void send_failsafe_log();
   void send_surfacing_log();
@@ -132,6 +147,7 @@ class FcNode {
   uint64_t alive_wall_us_ = 0;      // ... and the time it did, on its clock
   bool alive_started_ = false;
   bool restart_requested_ = false;
+  ParamStore* param_store_ = nullptr;
   uint8_t unique_id_[kUniqueIdLen] = {};
 };
 

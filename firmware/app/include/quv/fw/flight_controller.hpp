@@ -100,6 +100,14 @@ class FlightController {
   /// The flight controller's own disarm (its program stopping), as a disarm command would.
   void disarm();
 
+  /// A new configuration (its parameters set over the bus), taken only while disarmed: returns
+  /// false and changes nothing otherwise. A gain changed in flight would reshape the sliding
+  /// surface under an integral accumulated with the old one (a step in U), a node ID or a timeout
+  /// would change what the failsafes judge mid-flight; tuning between flights needs a disarm and
+  /// an arm anyway, and arming starts the law afresh. What was heard so far (navigation, the ESCs'
+  /// and the peers' reports, counters) is kept.
+  bool reconfigure(const FcConfig& cfg);
+
   /// One loop period at node time now_us: failsafe checks, then the law (when armed).
   StepOutput step(uint64_t now_us);
 

@@ -40,6 +40,8 @@ class PeerMonitor {
   const PeerInfo& at(int i) const { return peers_[i]; }
   uint32_t untracked() const { return untracked_; }
   uint32_t timeout_us() const { return timeout_us_; }
+  /// A new timeout (a parameter set while disarmed); the nodes heard so far are kept.
+  void set_offline_timeout(uint32_t offline_timeout_us) { timeout_us_ = offline_timeout_us; }
 
  private:
   PeerInfo* slot(uint8_t node_id);

@@ -63,6 +63,14 @@ class BasicDronecanNode : private TransferIdTable<kRequestTargets> {
     return register_service(dronecan::registration_of<Request, ReceiverT>());
   }
 
+  /// As serve(), taking only the requests of at most max_payload_len bytes (the longer ones are
+  /// dropped as an overflow by the receiver): a param.GetSet request, up to 223 bytes, on a node
+  /// whose receiver holds 64 (its parameter names are short).
+  template <class Request> bool serve_capped(std::uint16_t max_payload_len) {
+    static_assert(dronecan::kind_of<Request> == dronecan::TransferKind::kServiceRequest, "a service's request type");
+    return register_service(dronecan::registration_capped<Request>(max_payload_len));
+  }
+
   /// Receive the responses of type Response addressed to this node (to our request()s).
   template <class Response> bool accept_responses() {
     static_assert(dronecan::kind_of<Response> == dronecan::TransferKind::kServiceResponse, "a service's response type");
