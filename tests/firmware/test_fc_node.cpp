@@ -873,10 +873,11 @@ TEST_F(FcNodeMalformed, ErrorFrame) {
 }
 
 TEST_F(FcNodeMalformed, ServiceFramesItDoesNotServe) {
-  // The FC serves GetNodeInfo and RestartNode only (test_fc_services): a param.GetSet request
-  // (service 11) to it, and a service response with ArmCommand's low bits, are unknown types.
+  // The FC serves GetNodeInfo, RestartNode and the param services only (test_fc_services,
+  // test_fc_param_services): a GetTransportStats request (service 4) to it, and a service response
+  // with ArmCommand's low bits, are unknown types.
   const RxSnapshot b = snap();
-  p.rig.send_frame(frame(dronecan::make_service_can_id(30, 11, true, kFcNode, kCommander), {0xC0}));
+  p.rig.send_frame(frame(dronecan::make_service_can_id(30, 4, true, kFcNode, kCommander), {0xC0}));
   p.rig.send_frame(frame(dronecan::make_service_can_id(6, 0xAC, false, kFcNode, kCommander), {0x14, 0x00, 0xC1}));
   p.rig.poll(t);
   expect_only(b, RxReject::kUnknownDataType, 2, 2);
