@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "param_file.hpp"
 #include "quv/cli/cli_support.hpp"
 #include "quv/fw/fc_node.hpp"
 #include "quv/fw/unique_id.hpp"
@@ -52,21 +53,43 @@ void set_host_unique_id(fw::FcNode& node, uint8_t node_id) {
   node.set_unique_id(uid);
 }
 
+// The parameter file, telling the operator at the console what each save or erase did.
+class ToldParamFile final : public fw::ParamStore {
+ public:
+  explicit ToldParamFile(const std::string& path) : file_(path) {}
+  bool save(const fw::FcConfig& cfg) override { return tell(file_.save(cfg), "saved to"); }
+  bool erase() override { return tell(file_.erase(), "erased: the next start takes the build's defaults,"); }
+
+ private:
+  bool tell(bool ok, const char* what) {
+    if (ok) std::fprintf(stderr, "quv-fc: parameters %s %s\n", what, file_.path().c_str());
+    else std::fprintf(stderr, "quv-fc: error: %s\n", file_.error().c_str());
+    return ok;
+  }
+  fwhost::ParamFile file_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"quv-fc: flight controller for the quadrotor underwater vehicle (host target, SocketCAN or SLCAN)"};
-  std::string iface, log_path;
+  std::string iface, log_path, params_path;
   int node_id = 10, nav_node = 20, esc_node = 20;
   std::vector<int> commanders{100};
   double rate_hz = 100.0, duration_s = 0.0, status_every_s = 5.0, lockstep_timeout_s = 5.0;
   bool lockstep = false;
   app.add_option("--can", iface, hal::kCanPortSpecHelp)->required();
   app.add_option("--node-id", node_id, "this node's DroneCAN node ID")->check(CLI::Range(1, 127))->capture_default_str();
-  app.add_option("--nav-node", nav_node, "node whose NavigationState is used")->check(CLI::Range(1, 127))->capture_default_str();
-  app.add_option("--esc-node", esc_node, "node whose ESC Status is used")->check(CLI::Range(1, 127))->capture_default_str();
-  app.add_option("--commander", commanders, "node(s) allowed to send setpoints and commands (up to 4)")
-      ->check(CLI::Range(1, 127))->capture_default_str();
+  app.add_option("--params", params_path,
+                 "parameter file (JSON, DroneCAN names): read at the start if it exists, written by a param save "
+                 "(quv-cmd param save); without it, a save is refused");
+  // Given on the command line, the node IDs override the parameter file's.
+  auto* nav_opt = app.add_option("--nav-node", nav_node, "node whose NavigationState is used")
+                      ->check(CLI::Range(1, 127))->capture_default_str();
+  auto* esc_opt = app.add_option("--esc-node", esc_node, "node whose ESC Status is used")
+                      ->check(CLI::Range(1, 127))->capture_default_str();
+  auto* commander_opt = app.add_option("--commander", commanders, "node(s) allowed to send setpoints and commands (up to 4)")
+                            ->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--rate", rate_hz, "control loop rate, Hz")->check(cli::finite_range(1.0, 2000.0))->capture_default_str();
   app.add_flag("--lockstep", lockstep, "step once per navigation state, with its timestamp as the time");
   app.add_option("--lockstep-timeout", lockstep_timeout_s, "lockstep: give up after this long without a navigation state, s")
@@ -78,6 +101,22 @@ int main(int argc, char** argv) {
       ->check(cli::non_negative_finite())->capture_default_str();
   if (const int rc = cli::parse(app, argc, argv, "quv-fc"); rc >= 0) return rc;
   if (commanders.size() > 4) return cli::bad_usage("quv-fc", "at most 4 --commander nodes");
+  // Defaults, then the parameter file, then the node IDs given here.
+  fw::FcConfig cfg = fw::default_fc_config();
+  std::unique_ptr<ToldParamFile> param_file;
+  if (!params_path.empty()) {
+    std::ifstream exists(params_path);
+    if (exists) {
+      if (std::string err = fwhost::load_param_file(params_path, cfg); !err.empty()) return cli::bad_usage("quv-fc", err);
+      std::fprintf(stderr, "quv-fc: parameters from %s\n", params_path.c_str());
+    }
+    param_file = std::make_unique<ToldParamFile>(params_path);
+  }
+  cfg.nodes.flight_controller = static_cast<uint8_t>(node_id);
+  if (nav_opt->count() || params_path.empty()) cfg.nodes.navigation = static_cast<uint8_t>(nav_node);
+  if (esc_opt->count() || params_path.empty()) cfg.nodes.escs = static_cast<uint8_t>(esc_node);
+  if (commander_opt->count() || params_path.empty())
+    for (size_t i = 0; i < 4; ++i) cfg.nodes.commanders[i] = i < commanders.size() ? uint8_t(commanders[i]) : 0;
 
   const std::unique_ptr<hal::HostCanPort> can = hal::open_can_port(iface);
   if (!can->ok()) {
@@ -96,14 +135,10 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  fw::FcConfig cfg = fw::default_fc_config();
-  cfg.nodes.flight_controller = static_cast<uint8_t>(node_id);
-  cfg.nodes.navigation = static_cast<uint8_t>(nav_node);
-  cfg.nodes.escs = static_cast<uint8_t>(esc_node);
-  for (size_t i = 0; i < 4; ++i) cfg.nodes.commanders[i] = i < commanders.size() ? uint8_t(commanders[i]) : 0;
   cfg.loop_period_us = static_cast<uint32_t>(std::lround(1e6 / rate_hz));
   fw::FcNode node(*port, cfg);
   set_host_unique_id(node, cfg.nodes.flight_controller);
+  if (param_file) node.set_param_store(param_file.get());
   hal::install_stop_handlers();
 
   const uint64_t start_wall = wall.now_us();

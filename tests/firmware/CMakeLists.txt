@@ -26,3 +26,6 @@ quv_test(test_fc_params unit test_fc_params.cpp)
 target_link_libraries(test_fc_params PRIVATE quv_fw_app)
 quv_test(test_fc_param_services unit test_fc_param_services.cpp)
 target_link_libraries(test_fc_param_services PRIVATE quv_fw_app quv_hal_loopback)
+# quv-fc's parameter file (host only).
+quv_test(test_param_file unit test_param_file.cpp)
+target_link_libraries(test_param_file PRIVATE quv_fc_param_file)
