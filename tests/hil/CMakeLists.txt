@@ -33,3 +33,7 @@ add_test(NAME hil.faults_esc_dropout_and_flood
                  --copy ${CMAKE_CURRENT_SOURCE_DIR}
                  -- sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_faults.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(hil.faults_esc_dropout_and_flood PROPERTIES LABELS "hil;faults" TIMEOUT 360)
+
+# A parameter set over the bus (a DroneCAN tool, before arming) changes the flight.
+quv_test(test_params_in_flight closed-loop test_params_in_flight.cpp)
+target_link_libraries(test_params_in_flight PRIVATE quv_fw_app quv_sim_node quv_hal_loopback quv_hal_posix)

@@ -87,6 +87,10 @@ class LoopbackRig {
   /// every period, as much as a 1 Mbit/s bus has left beside the flight's traffic.
   void set_flood(int frames_per_period) { flood_per_period_ = frames_per_period; }
   sim::PlantNode& plant_node() { return plant_node_; }
+  /// Another node's port on the bus (a DroneCAN tool, in a test).
+  hal::LoopbackPort& attach_port() { return bus_.attach(); }
+  /// A command from the commander node, taken at the next exchange.
+  void command(const dronecan::ArmCommand& c) { cmd_.publish(c, 6); }
   sim::ActuatedPlant& vehicle_for_faults() { return vehicle_; }
 
   const fw::FcNode& fc() const { return fc_; }
