@@ -2,7 +2,7 @@
 # Real time on vcan0 (busybox ash in the VM): quv-plant and quv-fc on the wall clock, quv-cmd
 # arming into track-setpoint and streaming a CSV of setpoints, then the failsafes a user meets:
 # setpoints stop (hold the last one), the navigation state stops (thrusters stop), and quv-fc
-# stopped by SIGTERM mid-flight sends a zero RawCommand on its way out.
+# stopped by SIGTERM mid-flight sends a zero RawCommand on its way out. Then hil_params.sh.
 # usage: hil_realtime.sh BIN_DIR CSV
 set -u
 B=$1; CSV=$2
@@ -67,3 +67,6 @@ echo "hil-realtime: last RawCommands $before $last"
 case "$last" in 00000000000000??) ;; *) fail "the last RawCommand after SIGTERM is $last, not zero" ;; esac
 case "$before" in 00000000000000??) fail "the command before SIGTERM was already zero: nothing tested" ;; esac
 echo "hil-realtime: ok"
+
+# In the same VM: the parameters and the node services.
+sh "$(dirname "$0")/hil_params.sh" "$B"
