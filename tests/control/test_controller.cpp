@@ -395,6 +395,33 @@ TYPED_TEST(ControllerTyped, ResetEqualsFresh) {
   }
 }
 
+// configure(): a used controller given a new configuration and gains steps bit for bit as one
+// constructed with them, and not as it did with the old ones.
+TYPED_TEST(ControllerTyped, ConfigureEqualsFreshWithTheNewOnes) {
+  using T = typename TypeParam::Scalar;
+  ControllerConfig<T> cfg = config<T>();
+  cfg.outer.k1 = cfg.outer.k1 * T(2);
+  cfg.outer.k2 = cfg.outer.k2 * T(0.5);
+  cfg.output_limit.U1 = T(120);
+  auto gains = TypeParam::gains();
+  if constexpr (HasIntegral<typename TypeParam::Ctl>::value)
+    for (auto& ch : gains.ch) ch.beta = ch.beta * T(1.5);
+  auto used = TypeParam::make(), old = TypeParam::make();
+  typename TypeParam::Ctl fresh(cfg, gains);
+  for (int k = 0; k < 7; ++k) used.step(near_helix<T>(k), helix<T>(0.01 * k), T(kDt));
+  used.configure(cfg, gains);
+  EXPECT_EQ(used.config().outer.k1, cfg.outer.k1);
+  bool differs_from_old = false;
+  for (int k = 0; k < 4; ++k) {
+    const auto ou = used.step(near_helix<T>(k), helix<T>(0.01 * k), T(kDt));
+    const auto of = fresh.step(near_helix<T>(k), helix<T>(0.01 * k), T(kDt));
+    const auto oo = old.step(near_helix<T>(k), helix<T>(0.01 * k), T(kDt));
+    expect_same(used, ou, fresh, of, k);
+    differs_from_old = differs_from_old || ou.U.U1 != oo.U.U1 || ou.U.U2 != oo.U.U2 || ou.U.U3 != oo.U.U3;
+  }
+  EXPECT_TRUE(differs_from_old) << "the new gains change the output";
+}
+
 // The first accepted step returns α̇ = 0 (the filter only seeds), by the DerivativeFilter contract.
 TYPED_TEST(ControllerTyped, FirstStepHasNoDerivativeKick) {
   using T = typename TypeParam::Scalar;

@@ -236,5 +236,17 @@ TEST(UniqueId, StableAndDistinctPerMachineAndNode) {
   EXPECT_NE(0, std::memcmp(x, x + 8, 8)) << "two different halves";
 }
 
+// The bytes as the UID lies in memory (a word's least significant byte at its address), as a
+// debugger's dump of 0x1FFF7A10 shows them, then four zeros.
+TEST(UniqueId, TheMcuUidAsItLiesInMemory) {
+  const uint32_t uid[3] = {0x33221100u, 0x77665544u, 0xBBAA9988u};
+  uint8_t out[fw::kUniqueIdLen];
+  std::memset(out, 0xEE, sizeof out);
+  fw::unique_id_from_mcu_uid(uid, out);
+  const uint8_t want[fw::kUniqueIdLen] = {0x00, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66, 0x77,
+                                          0x88, 0x99, 0xAA, 0xBB, 0, 0, 0, 0};
+  EXPECT_EQ(0, std::memcmp(out, want, sizeof want));
+}
+
 }  // namespace
 }  // namespace quv::fwtest

@@ -38,11 +38,11 @@ bool FcNode::answer_param(const RxTransfer& request) {
   if (p) {
     if (q.value.tag != ParamValue::Tag::kEmpty) {
       ++counters_.param_sets;
-      FcConfig next = cfg_;
-      if (write_fc_param(*p, q.value, next) != FcParamError::kNone || !fc_.reconfigure(next))
+      // Written in place (a bad value leaves cfg_ as it was): no second FcConfig on the stack.
+      if (fc_.mode() != FlightMode::Disarmed || write_fc_param(*p, q.value, cfg_) != FcParamError::kNone)
         ++counters_.param_sets_refused;
       else
-        cfg_ = next;
+        fc_.reconfigure(cfg_);  // disarmed: taken
     }
     fill_response(*p, cfg_, r);
   }

@@ -68,7 +68,7 @@ FlightController::FlightController(const FcConfig& cfg)
 bool FlightController::reconfigure(const FcConfig& cfg) {
   if (mode_ != FlightMode::Disarmed) return false;
   cfg_ = cfg;
-  law_ = Law(cfg.controller, cfg.gains);
+  law_.configure(cfg.controller, cfg.gains);
   escs_.set_limits(cfg.escs);
   peers_.set_offline_timeout(cfg.peer_offline_timeout_us);
   return true;

@@ -21,4 +21,8 @@ void derive_unique_id(const char* text, std::size_t len, uint8_t node_id, uint8_
   for (std::size_t i = 0; i < kUniqueIdLen; ++i) out[i] = static_cast<uint8_t>(halves[i / 8] >> (8 * (i % 8)));
 }
 
+void unique_id_from_mcu_uid(const uint32_t (&uid)[3], uint8_t (&out)[kUniqueIdLen]) {
+  for (std::size_t i = 0; i < kUniqueIdLen; ++i) out[i] = i < 12 ? static_cast<uint8_t>(uid[i / 4] >> (8 * (i % 4))) : 0;
+}
+
 }  // namespace quv::fw

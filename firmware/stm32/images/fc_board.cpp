@@ -1,11 +1,13 @@
 // The flight controller on an STM32F405 board: the app of firmware/app on CAN1 (bxCAN, PB8 RX /
 // PB9 TX, 1 Mbit/s), the control loop in TIM3's interrupt at the app's rate, node time from TIM5,
 // the independent watchdog fed by each completed control step, and a fault stopping the CAN output
-// before the reset that the next boot reports (boot_report.hpp). Wiring and bench check: README,
-// "Flashing a board".
+// before the reset that the next boot reports (boot_report.hpp). GetNodeInfo reports the chip's
+// 96-bit unique ID; an accepted RestartNode resets the chip once its answer and a zero ESC
+// command are out. Wiring and bench check: README, "Flashing a board".
 #include "quv/cortex_m/fault.hpp"
 #include "quv/cortex_m/system_control.hpp"
 #include "quv/fw/fc_node.hpp"
+#include "quv/fw/unique_id.hpp"
 #include "quv/hal/bxcan/bxcan.hpp"
 #include "quv/hal/bxcan/mmio_io.hpp"
 #include "quv/stm32/board_boot.hpp"
@@ -34,6 +36,19 @@ stm32::MicrosecondClock g_clock;
 Can* g_can = nullptr;
 fw::FcNode* g_node = nullptr;
 stm32::Watchdog g_watchdog;
+// After an accepted RestartNode: the time to reset at (0: none asked).
+uint64_t g_reset_at_us = 0;
+// Two periods for the response's frames and the zero command to leave (a handful of frames at
+// 1 Mbit/s take well under a millisecond; the mailboxes drop what is one period old).
+constexpr uint64_t kResetDelayUs = 20000;
+
+// The 96-bit unique device ID (RM0090 §39.1), read once at boot.
+constexpr uintptr_t kUidAddress = 0x1FFF7A10u;
+void read_unique_id(uint8_t (&out)[fw::kUniqueIdLen]) {
+  const volatile uint32_t* uid = reinterpret_cast<const volatile uint32_t*>(kUidAddress);
+  const uint32_t words[3] = {uid[0], uid[1], uid[2]};
+  fw::unique_id_from_mcu_uid(words, out);
+}
 
 // Runs in the fault handler: stop transmitting at once (abort every mailbox, then the
 // initialization request takes the controller off the bus), so the ESCs' command timeout stops
@@ -68,7 +83,13 @@ extern "C" void TIM3_IRQHandler() {
   const uint64_t now = g_clock.now_us();
   g_can->poll();
   g_node->poll(now);
-  g_node->tick(now);
+  if (g_node->restart_requested() && g_reset_at_us == 0) {
+    g_node->shutdown(now);  // disarmed already (RestartNode is refused armed): a zero command out now
+    g_reset_at_us = now + kResetDelayUs;
+  } else {
+    g_node->tick(now);
+  }
+  if (g_reset_at_us != 0 && now >= g_reset_at_us) cortex_m::system_reset();  // a software reset: a normal boot
   g_watchdog.feed();
   // The next period began while this one ran: it is lost, not run late back to back.
   if (stm32::tim3().SR & stm32::tim_bits::kUif) {
@@ -107,6 +128,9 @@ int main() {
   static fw::FcNode node(can, cfg);
   g_node = &node;
   node.set_boot_report(stm32::board_boot_report(crystal));
+  uint8_t uid[fw::kUniqueIdLen];
+  read_unique_id(uid);
+  node.set_unique_id(uid);
 
   cortex_m::enable_irq(kCan1Rx0Irq, kPrioCanRx);
   cortex_m::enable_irq(kCan1Rx1Irq, kPrioCanRx);

@@ -152,6 +152,15 @@ template <class T, class InnerLoop> class TrackingController {
     last_step_accepted_ = false;
   }
 
+  /// A new configuration and gains, in place: the controller is then as one constructed with
+  /// them (its state reset). In place rather than by assigning a new controller, which puts a
+  /// second one on the stack (on the MCU, a parameter set over the bus).
+  void configure(const ControllerConfig<T>& cfg, const typename InnerLoop::Gains& gains) {
+    cfg_ = cfg;
+    inner_ = InnerLoop(gains);
+    reset();
+  }
+
   const InnerLoop& inner() const { return inner_; }
   const ControllerConfig<T>& config() const { return cfg_; }
 

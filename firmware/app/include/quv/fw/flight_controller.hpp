@@ -106,7 +106,7 @@ class FlightController {
   /// would change what the failsafes judge mid-flight; tuning between flights needs a disarm and
   /// an arm anyway, and arming starts the law afresh. What was heard so far (navigation, the ESCs'
   /// and the peers' reports, counters) is kept.
-  bool reconfigure(const FcConfig& cfg);
+  [[gnu::cold]] bool reconfigure(const FcConfig& cfg);
 
   /// One loop period at node time now_us: failsafe checks, then the law (when armed).
   StepOutput step(uint64_t now_us);
