@@ -1,5 +1,6 @@
 add_library(quv_sim STATIC
   src/plant.cpp
+  src/ocean_current.cpp
   src/scenario.cpp
   src/simulation.cpp
   src/metrics.cpp

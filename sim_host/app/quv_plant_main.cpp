@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   const Plant plant(params.plant, /*hold_yaw=*/true);
   ActuatedPlant vehicle(plant, ActuatorKind::Thrusters, params.actuator_limit, params.thrusters, initial_state(*scenario),
                         esc_timeout_s);
+  vehicle.set_current(params.current);
   PlantNode node(*port, {uint8_t(node_id), uint8_t(fc_node)}, vehicle);
   hal::install_stop_handlers();
 

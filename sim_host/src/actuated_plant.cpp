@@ -41,7 +41,13 @@ Wrench<double> ActuatedPlant::wrench() const { return kind_ == ActuatorKind::Ide
 
 void ActuatedPlant::step(double dt_s) {
   const Vec6 tau = wrench_to_tau(wrench());
-  state_.x = rk4_step([&](const Vec12& x) { return plant_.derivative(x, tau); }, state_.x, dt_s);
+  if (current_.still()) {
+    state_.x = rk4_step([&](const Vec12& x) { return plant_.derivative(x, tau); }, state_.x, dt_s);
+  } else {
+    const WaterMotion water = current_at(current_, time_s_);
+    state_.x = rk4_step([&](const Vec12& x) { return plant_.derivative(x, tau, water); }, state_.x, dt_s);
+  }
+  time_s_ += dt_s;
   if (kind_ == ActuatorKind::Thrusters) thrusters_.step(dt_s);
 }
 

@@ -179,6 +179,19 @@ std::string apply_params(const json& doc, SimParams& out) {
                               {"omega_max_rad_s", &t.omega_max, kPositive},
                               {"tau_m_s", &t.tau_m, kNonNegative}});
         }},
+       {"current",
+        [&](const json& cj) {
+          OceanCurrentParams& oc = p.current;
+          const auto axes = [](std::array<double, 3>& v, const char* where) {
+            return [&v, where](const json& aj) {
+              const Rule speed{[](double x) { return std::fabs(x) <= 5.0; }, "within +-5 m/s (no sea runs faster)"};
+              return read_object(aj, where, {{"xi", &v[0], speed}, {"eta", &v[1], speed}, {"zeta", &v[2], speed}});
+            };
+          };
+          return read_object(cj, "current", {{"period_s", &oc.period_s, kPositive}},
+                             {{"mean_m_s", axes(oc.mean_m_s, "current.mean_m_s")},
+                              {"amplitude_m_s", axes(oc.amplitude_m_s, "current.amplitude_m_s")}});
+        }},
        {"comment", [](const json&) { return std::string(); }}});
   if (!err.empty()) return err == " must be an object" ? "the parameter file must hold a JSON object" : err;
   out = p;
@@ -233,7 +246,12 @@ json params_to_json(const SimParams& p) {
             {"C_Q", p.thrusters.C_Q},
             {"b", p.thrusters.b},
             {"omega_max_rad_s", p.thrusters.omega_max},
-            {"tau_m_s", p.thrusters.tau_m}}}};
+            {"tau_m_s", p.thrusters.tau_m}}},
+          {"current",
+           {{"mean_m_s", {{"xi", p.current.mean_m_s[0]}, {"eta", p.current.mean_m_s[1]}, {"zeta", p.current.mean_m_s[2]}}},
+            {"amplitude_m_s",
+             {{"xi", p.current.amplitude_m_s[0]}, {"eta", p.current.amplitude_m_s[1]}, {"zeta", p.current.amplitude_m_s[2]}}},
+            {"period_s", p.current.period_s}}}};
 }
 
 }  // namespace quv::sim

@@ -36,23 +36,29 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
 }
 }  // namespace
 
-Mat6 Plant::coriolis(const Vec6& nu) const {
-  // Both matrices are Fossen's skew forms (errata E3): C_RB for the CG at the origin, and C_A with
-  // A1 = (X_u̇ u, Y_v̇ v, Z_ẇ w), A2 = (K_ṗ p, M_q̇ q, N_ṙ r). The paper's (9), (10) are these written out.
+// Both matrices are Fossen's skew forms (errata E3): C_RB for the CG at the origin, and C_A with
+// A1 = (X_u̇ u, Y_v̇ v, Z_ẇ w), A2 = (K_ṗ p, M_q̇ q, N_ṙ r). The paper's (9), (10) are these written out.
+Mat6 Plant::coriolis_rigid(const Vec6& nu) const {
   const Eigen::Vector3d v1 = nu.head<3>(), v2 = nu.tail<3>();
   const Eigen::Vector3d inertia(p_.I_x, p_.I_y, p_.I_z);
   Mat6 c_rb = Mat6::Zero();
   c_rb.block<3, 3>(0, 3) = -p_.m * skew(v1);
   c_rb.block<3, 3>(3, 0) = -p_.m * skew(v1);
   c_rb.block<3, 3>(3, 3) = -skew(inertia.cwiseProduct(v2));
+  return c_rb;
+}
+
+Mat6 Plant::coriolis_added(const Vec6& nu) const {
   const Eigen::Vector3d a1(p_.X_udot * nu(0), p_.Y_vdot * nu(1), p_.Z_wdot * nu(2));
   const Eigen::Vector3d a2(p_.K_pdot * nu(3), p_.M_qdot * nu(4), p_.N_rdot * nu(5));
   Mat6 c_a = Mat6::Zero();
   c_a.block<3, 3>(0, 3) = skew(a1);
   c_a.block<3, 3>(3, 0) = skew(a1);
   c_a.block<3, 3>(3, 3) = skew(a2);
-  return c_rb + c_a;
+  return c_a;
 }
+
+Mat6 Plant::coriolis(const Vec6& nu) const { return coriolis_rigid(nu) + coriolis_added(nu); }
 
 Vec6 Plant::restoring(const Vec6& eta) const {
   const double cf = std::cos(eta(3)), sf = std::sin(eta(3));
@@ -73,6 +79,38 @@ Vec12 Plant::derivative(const Vec12& x, const Vec6& tau) const {
   const Vec6 nu_dot = mass_inv_ * (tau - coriolis(nu) * nu - damping_ * nu - restoring(eta));
   Vec12 dx;
   dx.head<3>() = rotation_body_to_earth(eta(3), eta(4), eta(5)) * nu.head<3>();
+  dx.segment<3>(3) = euler_rate_matrix(eta(3), eta(4)) * nu.tail<3>();
+  dx.tail<6>() = nu_dot;
+  if (hold_yaw_) {
+    dx(5) = 0.0;
+    dx(11) = 0.0;
+  }
+  return dx;
+}
+
+Vec12 Plant::derivative(const Vec12& x, const Vec6& tau, const WaterMotion& water) const {
+  if (water.still()) return derivative(x, tau);  // bit for bit the still-water runs
+  Vec6 eta = x.head<6>();
+  Vec6 nu = x.tail<6>();
+  if (hold_yaw_) {
+    eta(5) = 0.0;
+    nu(5) = 0.0;
+  }
+  const Eigen::Matrix3d R = rotation_body_to_earth(eta(3), eta(4), eta(5));
+  const Eigen::Vector3d omega = nu.tail<3>();
+  const Eigen::Vector3d vc_body = R.transpose() * water.velocity;
+  Vec6 nu_c = Vec6::Zero(), nu_c_dot = Vec6::Zero();
+  nu_c.head<3>() = vc_body;
+  // d/dt (Rᵀ v_c) = −S(ω) Rᵀ v_c + Rᵀ v̇_c, since Ṙ = R S(ω).
+  nu_c_dot.head<3>() = -skew(omega) * vc_body + R.transpose() * water.acceleration;
+  const Vec6 nu_r = nu - nu_c;
+  Vec6 added_mass = Vec6::Zero();  // M_A: the diagonal of −(X_u̇, Y_v̇, Z_ẇ, K_ṗ, M_q̇, N_ṙ)
+  added_mass << -p_.X_udot, -p_.Y_vdot, -p_.Z_wdot, -p_.K_pdot, -p_.M_qdot, -p_.N_rdot;
+  // (M_RB + M_A) ν̇ = τ − C_RB(ν)ν − C_A(ν_r)ν_r − D ν_r − g(η) + M_A ν̇_c
+  const Vec6 nu_dot = mass_inv_ * (tau - coriolis_rigid(nu) * nu - coriolis_added(nu_r) * nu_r - damping_ * nu_r -
+                                   restoring(eta) + added_mass.cwiseProduct(nu_c_dot));
+  Vec12 dx;
+  dx.head<3>() = R * nu.head<3>();
   dx.segment<3>(3) = euler_rate_matrix(eta(3), eta(4)) * nu.tail<3>();
   dx.tail<6>() = nu_dot;
   if (hold_yaw_) {

@@ -82,6 +82,7 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
   const Plant plant(params.plant, /*hold_yaw=*/true);
   ActuatedPlant vehicle(plant, cfg.actuators, params.actuator_limit, params.thrusters, initial_state(cfg.scenario),
                         cfg.esc_command_timeout_s);
+  vehicle.set_current(params.current);
 
   const long per_control = steps_per_control(cfg);
   const double control_dt = per_control * cfg.dt_s;

@@ -2,6 +2,7 @@
 # independent expectation (hand-written equations, closed forms, finite differences).
 quv_test(test_sim_host unit
   test_plant.cpp
+  test_ocean_current.cpp
   test_scenario.cpp
   test_simulation.cpp
 )

@@ -81,6 +81,11 @@ void expect_params_eq(const SimParams& a, const SimParams& b) {
   QUV_EXPECT_FIELD(a, b, thrusters.omega_max);
   QUV_EXPECT_FIELD(a, b, thrusters.tau_m);
   QUV_EXPECT_FIELD(a, b, thrusters.raw_max);
+  for (int i = 0; i < 3; ++i) {
+    QUV_EXPECT_FIELD(a, b, current.mean_m_s[i]);
+    QUV_EXPECT_FIELD(a, b, current.amplitude_m_s[i]);
+  }
+  QUV_EXPECT_FIELD(a, b, current.period_s);
 }
 
 // A vehicle with every field different from the defaults and from each other (valid signs).
@@ -113,6 +118,7 @@ SimParams odd_params() {
   p.thrusters.b = 0.275;
   p.thrusters.omega_max = 400.0;
   p.thrusters.tau_m = 0.0625;
+  p.current = {{0.3, -0.125, 0.0625}, {0.05, 0.2, -0.01}, 240.0};
   return p;
 }
 
@@ -167,7 +173,12 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
                        {"C_Q", 1.10 / std::pow(3900.0 * 2.0 * M_PI / 60.0, 2)},
                        {"b", 0.30},
                        {"omega_max_rad_s", 3900.0 * 2.0 * M_PI / 60.0},
-                       {"tau_m_s", 0.05}}}};
+                       {"tau_m_s", 0.05}}},
+                     // Still water (sim_host/ocean_current.hpp).
+                     {"current",
+                      {{"mean_m_s", {{"xi", 0.0}, {"eta", 0.0}, {"zeta", 0.0}}},
+                       {"amplitude_m_s", {{"xi", 0.0}, {"eta", 0.0}, {"zeta", 0.0}}},
+                       {"period_s", 600.0}}}};
   ASSERT_EQ(doc.size(), want.size());
   for (const auto& [key, value] : want.items()) {
     if (key != "thrusters") {
@@ -282,6 +293,8 @@ TEST(ParamsJsonErrors, UnknownKeyAtEachLevel) {
       {R"({"controller": {"output_limit": {"U4_Nm": 1}}})", "unknown key controller.output_limit.U4_Nm"},
       {R"({"actuators": {"thrust": 1}})", "unknown key actuators.thrust"},
       {R"({"actuators": {"limit": {"U1": 1}}})", "unknown key actuators.limit.U1"},
+      {R"({"current": {"speed": 1}})", "unknown key current.speed"},
+      {R"({"current": {"mean_m_s": {"x": 0.1}}})", "unknown key current.mean_m_s.x"},
   });
 }
 
@@ -302,6 +315,8 @@ TEST(ParamsJsonErrors, WrongType) {
       {R"({"controller": {"model": "paper"}})", "controller.model must be an object"},
       {R"({"controller": {"nitsmc": {"w": [10, 9, 7]}}})", "controller.nitsmc.w must be an object"},
       {R"({"actuators": {"limit": 250}})", "actuators.limit must be an object"},
+      {R"({"current": {"mean_m_s": [0.3, 0, 0]}})", "current.mean_m_s must be an object"},
+      {R"({"current": {"period_s": "10"}})", "current.period_s must be a number"},
       {R"([1, 2])", "the parameter file must hold a JSON object"},
       {R"(3)", "the parameter file must hold a JSON object"},
   });
@@ -334,6 +349,9 @@ TEST(ParamsJsonErrors, OutOfRangePerRule) {
       {R"({"controller": {"nitsmc": {"w": {"beta": 0}}}})", "controller.nitsmc.w.beta must be positive"},
       {R"({"controller": {"nitsmc": {"p": {"boundary": 0}}}})", "controller.nitsmc.p.boundary must be positive"},
       {R"({"controller": {"bsc": {"c_q": 0}}})", "controller.bsc.c_q must be positive"},
+      {R"({"current": {"period_s": 0}})", "current.period_s must be positive (got 0)"},
+      {R"({"current": {"mean_m_s": {"xi": 5.5}}})", "current.mean_m_s.xi must be within +-5 m/s (no sea runs faster) (got 5.5)"},
+      {R"({"current": {"amplitude_m_s": {"zeta": -6}}})", "current.amplitude_m_s.zeta must be within +-5 m/s"},
       {R"({"controller": {"output_limit": {"U1_N": 0}}})", "controller.output_limit.U1_N must be positive"},
       {R"({"actuators": {"limit": {"U3_Nm": -1}}})", "actuators.limit.U3_Nm must be positive (got -1)"},
       // negative (damping)

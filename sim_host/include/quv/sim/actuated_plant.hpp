@@ -39,6 +39,10 @@ class ActuatedPlant {
   const Thrusters& thrusters() const { return thrusters_; }
   /// Fault injection: motor i stops or sticks (Thrusters::set_motor_fault).
   void set_motor_fault(int i, MotorFault f, double stuck_speed = 0.0) { thrusters_.set_motor_fault(i, f, stuck_speed); }
+  /// The sea's current from now on (ocean_current.hpp; still water until set). Its time is the
+  /// plant's: the sum of the steps taken. Held over each step (it varies over minutes).
+  void set_current(const OceanCurrentParams& c) { current_ = c; }
+  double time_s() const { return time_s_; }
   ActuatorKind kind() const { return kind_; }
 
  private:
@@ -48,6 +52,8 @@ class ActuatedPlant {
   Wrench<double> ideal_{0, 0, 0};
   Thrusters thrusters_;
   PlantState state_;
+  OceanCurrentParams current_{};
+  double time_s_ = 0.0;
 };
 
 }  // namespace quv::sim

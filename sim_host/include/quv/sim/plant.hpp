@@ -7,6 +7,7 @@
 
 #include "quv/control/state.hpp"
 #include "quv/control/vehicle_params.hpp"
+#include "quv/sim/ocean_current.hpp"
 
 namespace quv::sim {
 
@@ -27,11 +28,19 @@ class Plant {
 
   Mat6 mass_matrix() const { return mass_; }       // M = M_RB + M_A, eqs. (7), (8)
   Mat6 coriolis(const Vec6& nu) const;             // C = C_RB + C_A, eqs. (9), (10)
+  Mat6 coriolis_rigid(const Vec6& nu) const;       // C_RB alone
+  Mat6 coriolis_added(const Vec6& nu) const;       // C_A alone
   Mat6 damping() const { return damping_; }        // D, eq. (11)
   Vec6 restoring(const Vec6& eta) const;           // g(η), errata E4
 
-  /// ẋ for body forces/moments τ.
+  /// ẋ for body forces/moments τ, in still water.
   Vec12 derivative(const Vec12& x, const Vec6& tau) const;
+  /// ẋ in water moving as `water` (earth frame): Fossen's (2011, eq. 10.6) form with the current
+  /// irrotational, M_RB ν̇ + C_RB(ν) ν + M_A ν̇_r + C_A(ν_r) ν_r + D ν_r + g(η) = τ, where
+  /// ν_r = ν − ν_c, ν_c = [Rᵀ v_c; 0] and ν̇_c = [−ω × Rᵀ v_c + Rᵀ v̇_c; 0]. The rigid body feels
+  /// its absolute motion; added mass and damping feel the water's. Still water is exactly the
+  /// other derivative(). ν stays the velocity over ground, as a DVL measures it.
+  Vec12 derivative(const Vec12& x, const Vec6& tau, const WaterMotion& water) const;
   bool holds_yaw() const { return hold_yaw_; }
   const VehicleParams<double>& params() const { return p_; }
 

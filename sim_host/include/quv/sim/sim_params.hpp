@@ -5,6 +5,7 @@
 
 #include "quv/control/paper_defaults.hpp"
 #include "quv/control/thruster_params.hpp"
+#include "quv/sim/ocean_current.hpp"
 
 namespace quv::sim {
 
@@ -17,6 +18,8 @@ struct SimParams {
   Wrench<double> actuator_limit = default_actuator_limit();
   // The four thrusters, for runs with --actuators thrusters (docs/allocation.md).
   ThrusterParams<double> thrusters = default_thrusters();
+  // The sea around the plant (still by default).
+  OceanCurrentParams current{};
 };
 
 }  // namespace quv::sim
