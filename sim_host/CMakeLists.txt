@@ -1,6 +1,7 @@
 add_library(quv_sim STATIC
   src/plant.cpp
   src/ocean_current.cpp
+  src/nav_sensor.cpp
   src/scenario.cpp
   src/simulation.cpp
   src/metrics.cpp
@@ -13,7 +14,7 @@ add_library(quv_sim STATIC
   src/actuated_plant.cpp
 )
 target_include_directories(quv_sim PUBLIC include)
-target_link_libraries(quv_sim PUBLIC quv_control Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(quv_sim PUBLIC quv_control quv_hal_faults Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 add_executable(quv-sim app/quv_sim_main.cpp app/plots.cpp)
 target_link_libraries(quv-sim PRIVATE quv_sim quv_cli_support)

@@ -192,6 +192,37 @@ std::string apply_params(const json& doc, SimParams& out) {
                              {{"mean_m_s", axes(oc.mean_m_s, "current.mean_m_s")},
                               {"amplitude_m_s", axes(oc.amplitude_m_s, "current.amplitude_m_s")}});
         }},
+       {"navigation",
+        [&](const json& nj) {
+          NavSensorParams& n = p.navigation;
+          double seed = double(n.noise.seed);
+          const Rule probability{[](double x) { return x >= 0 && x <= 1; }, "in [0, 1]"};
+          const Rule seed_rule{[](double x) { return x >= 0 && x <= 9007199254740992.0 && std::floor(x) == x; },
+                               "a whole number in [0, 2^53]"};
+          std::string err = read_object(
+              nj, "navigation", {{"delay_s", &n.delay_s, kNonNegative}, {"seed", &seed, seed_rule}},
+              {{"noise",
+                [&](const json& j) {
+                  return read_object(j, "navigation.noise",
+                                     {{"position_m", &n.noise.position_m, kNonNegative},
+                                      {"attitude_rad", &n.noise.attitude_rad, kNonNegative},
+                                      {"velocity_m_s", &n.noise.velocity_m_s, kNonNegative},
+                                      {"rate_rad_s", &n.noise.rate_rad_s, kNonNegative}});
+                }},
+               {"outliers",
+                [&](const json& j) {
+                  return read_object(j, "navigation.outliers",
+                                     {{"probability", &n.noise.outlier_probability, probability},
+                                      {"jump_m", &n.noise.outlier_m, kNonNegative}});
+                }},
+               {"bias", [&](const json& j) {
+                  return read_object(j, "navigation.bias",
+                                     {{"position_m", &n.bias_position_m, kNonNegative},
+                                      {"time_constant_s", &n.bias_time_constant_s, kPositive}});
+                }}});
+          n.noise.seed = static_cast<uint64_t>(seed);
+          return err;
+        }},
        {"comment", [](const json&) { return std::string(); }}});
   if (!err.empty()) return err == " must be an object" ? "the parameter file must hold a JSON object" : err;
   out = p;
@@ -251,7 +282,17 @@ json params_to_json(const SimParams& p) {
            {{"mean_m_s", {{"xi", p.current.mean_m_s[0]}, {"eta", p.current.mean_m_s[1]}, {"zeta", p.current.mean_m_s[2]}}},
             {"amplitude_m_s",
              {{"xi", p.current.amplitude_m_s[0]}, {"eta", p.current.amplitude_m_s[1]}, {"zeta", p.current.amplitude_m_s[2]}}},
-            {"period_s", p.current.period_s}}}};
+            {"period_s", p.current.period_s}}},
+          {"navigation",
+           {{"noise",
+             {{"position_m", p.navigation.noise.position_m},
+              {"attitude_rad", p.navigation.noise.attitude_rad},
+              {"velocity_m_s", p.navigation.noise.velocity_m_s},
+              {"rate_rad_s", p.navigation.noise.rate_rad_s}}},
+            {"outliers", {{"probability", p.navigation.noise.outlier_probability}, {"jump_m", p.navigation.noise.outlier_m}}},
+            {"bias", {{"position_m", p.navigation.bias_position_m}, {"time_constant_s", p.navigation.bias_time_constant_s}}},
+            {"delay_s", p.navigation.delay_s},
+            {"seed", p.navigation.noise.seed}}}};
 }
 
 }  // namespace quv::sim

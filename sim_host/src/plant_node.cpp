@@ -64,37 +64,9 @@ void PlantNode::set_esc_report(int esc, EscReport report, uint32_t errors_per_re
   errors_per_report_[esc] = errors_per_report;
 }
 
-namespace {
-// The sensor's view of x: white noise on every field, and now and then an outlier. The draws
-// are the same in number for every sample, so a seed gives one sequence whatever the values.
-NavState<double> noisy(const NavState<double>& x, const NavNoise& n, hal::SeededRandom& r) {
-  NavState<double> y = x;
-  y.xi += n.position_m * r.normal();
-  y.eta += n.position_m * r.normal();
-  y.zeta += n.position_m * r.normal();
-  y.phi += n.attitude_rad * r.normal();
-  y.theta += n.attitude_rad * r.normal();
-  y.u += n.velocity_m_s * r.normal();
-  y.v += n.velocity_m_s * r.normal();
-  y.w += n.velocity_m_s * r.normal();
-  y.p += n.rate_rad_s * r.normal();
-  y.q += n.rate_rad_s * r.normal();
-  const bool outlier = r.uniform() < n.outlier_probability;
-  const double s[3] = {r.uniform() < 0.5 ? -1.0 : 1.0, r.uniform() < 0.5 ? -1.0 : 1.0, r.uniform() < 0.5 ? -1.0 : 1.0};
-  if (outlier) {
-    y.xi += s[0] * n.outlier_m;
-    y.eta += s[1] * n.outlier_m;
-    y.zeta += s[2] * n.outlier_m;
-  }
-  return y;
-}
-bool any_noise(const NavNoise& n) {
-  return n.position_m > 0 || n.attitude_rad > 0 || n.velocity_m_s > 0 || n.rate_rad_s > 0 || n.outlier_probability > 0;
-}
-}  // namespace
 
 void PlantNode::publish_nav(uint64_t stamp_us) {
-  const NavState<double> x = any_noise(noise_) ? noisy(vehicle_.nav(), noise_, random_) : vehicle_.nav();
+  const NavState<double> x = any_nav_noise(noise_) ? add_nav_noise(vehicle_.nav(), noise_, random_) : vehicle_.nav();
   NavigationState m;
   m.timestamp_usec = stamp_us;
   m.xi = float(x.xi);

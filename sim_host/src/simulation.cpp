@@ -10,6 +10,7 @@
 #include "quv/control/backstepping.hpp"
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
+#include "quv/sim/nav_sensor.hpp"
 #include "quv/sim/plant.hpp"
 
 namespace quv::sim {
@@ -88,18 +89,20 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
   const double control_dt = per_control * cfg.dt_s;
   const long n_control = static_cast<long>(std::floor(cfg.duration_s / control_dt + 1e-9));
 
+  NavSensor sensor(params.navigation, control_dt);
   RunResult result;
   result.samples.reserve(static_cast<size_t>(n_control) + 1);
   for (long k = 0; k <= n_control; ++k) {
     const double t = k * control_dt;
-    const NavState<double> nav = vehicle.nav();
+    const NavState<double> nav = vehicle.nav();  // the truth: what the metrics judge
     if (!physical_state(nav)) {  // nothing after this means anything: stop, and say when
       result.diverged_at_s = t;
       break;
     }
+    const NavState<double> measured = params.navigation.perfect() ? nav : sensor.measure(nav);
     const TrajectoryPoint<double> ref = desired_trajectory(cfg.scenario, t);
     const ControlOutput<double> out =
-        std::visit([&](auto& c) { return c.step(nav, ref, control_dt); }, controller);
+        std::visit([&](auto& c) { return c.step(measured, ref, control_dt); }, controller);
     if (!out.ok()) ++result.rejected_steps;
     if (cfg.actuators == ActuatorKind::Ideal) {
       const SaturationSides cut = vehicle.command_wrench(out.U);

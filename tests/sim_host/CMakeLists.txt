@@ -3,6 +3,7 @@
 quv_test(test_sim_host unit
   test_plant.cpp
   test_ocean_current.cpp
+  test_nav_sensor.cpp
   test_scenario.cpp
   test_simulation.cpp
 )

@@ -86,6 +86,16 @@ void expect_params_eq(const SimParams& a, const SimParams& b) {
     QUV_EXPECT_FIELD(a, b, current.amplitude_m_s[i]);
   }
   QUV_EXPECT_FIELD(a, b, current.period_s);
+  QUV_EXPECT_FIELD(a, b, navigation.noise.position_m);
+  QUV_EXPECT_FIELD(a, b, navigation.noise.attitude_rad);
+  QUV_EXPECT_FIELD(a, b, navigation.noise.velocity_m_s);
+  QUV_EXPECT_FIELD(a, b, navigation.noise.rate_rad_s);
+  QUV_EXPECT_FIELD(a, b, navigation.noise.outlier_probability);
+  QUV_EXPECT_FIELD(a, b, navigation.noise.outlier_m);
+  QUV_EXPECT_FIELD(a, b, navigation.noise.seed);
+  QUV_EXPECT_FIELD(a, b, navigation.bias_position_m);
+  QUV_EXPECT_FIELD(a, b, navigation.bias_time_constant_s);
+  QUV_EXPECT_FIELD(a, b, navigation.delay_s);
 }
 
 // A vehicle with every field different from the defaults and from each other (valid signs).
@@ -119,6 +129,10 @@ SimParams odd_params() {
   p.thrusters.omega_max = 400.0;
   p.thrusters.tau_m = 0.0625;
   p.current = {{0.3, -0.125, 0.0625}, {0.05, 0.2, -0.01}, 240.0};
+  p.navigation.noise = {0.02, 0.003, 0.01, 0.004, 0.001, 2.5, 42};
+  p.navigation.bias_position_m = 0.3;
+  p.navigation.bias_time_constant_s = 45.0;
+  p.navigation.delay_s = 0.05;
   return p;
 }
 
@@ -178,7 +192,14 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
                      {"current",
                       {{"mean_m_s", {{"xi", 0.0}, {"eta", 0.0}, {"zeta", 0.0}}},
                        {"amplitude_m_s", {{"xi", 0.0}, {"eta", 0.0}, {"zeta", 0.0}}},
-                       {"period_s", 600.0}}}};
+                       {"period_s", 600.0}}},
+                     // A perfect navigation state (sim_host/nav_sensor.hpp).
+                     {"navigation",
+                      {{"noise", {{"position_m", 0.0}, {"attitude_rad", 0.0}, {"velocity_m_s", 0.0}, {"rate_rad_s", 0.0}}},
+                       {"outliers", {{"probability", 0.0}, {"jump_m", 0.0}}},
+                       {"bias", {{"position_m", 0.0}, {"time_constant_s", 60.0}}},
+                       {"delay_s", 0.0},
+                       {"seed", 1}}}};
   ASSERT_EQ(doc.size(), want.size());
   for (const auto& [key, value] : want.items()) {
     if (key != "thrusters") {
@@ -295,6 +316,7 @@ TEST(ParamsJsonErrors, UnknownKeyAtEachLevel) {
       {R"({"actuators": {"limit": {"U1": 1}}})", "unknown key actuators.limit.U1"},
       {R"({"current": {"speed": 1}})", "unknown key current.speed"},
       {R"({"current": {"mean_m_s": {"x": 0.1}}})", "unknown key current.mean_m_s.x"},
+      {R"({"navigation": {"noise": {"heading_rad": 0.1}}})", "unknown key navigation.noise.heading_rad"},
   });
 }
 
@@ -352,6 +374,12 @@ TEST(ParamsJsonErrors, OutOfRangePerRule) {
       {R"({"current": {"period_s": 0}})", "current.period_s must be positive (got 0)"},
       {R"({"current": {"mean_m_s": {"xi": 5.5}}})", "current.mean_m_s.xi must be within +-5 m/s (no sea runs faster) (got 5.5)"},
       {R"({"current": {"amplitude_m_s": {"zeta": -6}}})", "current.amplitude_m_s.zeta must be within +-5 m/s"},
+      {R"({"navigation": {"delay_s": -0.01}})", "navigation.delay_s must be zero or positive"},
+      {R"({"navigation": {"noise": {"position_m": -1}}})", "navigation.noise.position_m must be zero or positive"},
+      {R"({"navigation": {"outliers": {"probability": 1.5}}})", "navigation.outliers.probability must be in [0, 1]"},
+      {R"({"navigation": {"bias": {"time_constant_s": 0}}})", "navigation.bias.time_constant_s must be positive"},
+      {R"({"navigation": {"seed": 1.5}})", "navigation.seed must be a whole number in [0, 2^53]"},
+      {R"({"navigation": {"seed": -1}})", "navigation.seed must be a whole number"},
       {R"({"controller": {"output_limit": {"U1_N": 0}}})", "controller.output_limit.U1_N must be positive"},
       {R"({"actuators": {"limit": {"U3_Nm": -1}}})", "actuators.limit.U3_Nm must be positive (got -1)"},
       // negative (damping)

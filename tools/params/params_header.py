@@ -61,8 +61,8 @@ def limits(doc, path):
 
 
 def header(doc, source):
-    # "current" is the simulated sea's (sim_host/ocean_current.hpp), nothing the vehicle is built with.
-    obj(doc, "", ["plant", "controller", "actuators", "thrusters"], optional=["comment", "current"])
+    # "current" and "navigation" are the simulated sea's and sensors' (sim_host), nothing the vehicle is built with.
+    obj(doc, "", ["plant", "controller", "actuators", "thrusters"], optional=["comment", "current", "navigation"])
     c = obj(doc["controller"], "controller", ["model", "outer", "nitsmc", "bsc", "filter_tau_s", "output_limit",
                                                "max_attitude_rad", "min_planar_speed_m_s", "max_tilt_rad"])
     outer = obj(c["outer"], "controller.outer", ["k1", "k2", "k3", "max_travel_speed_m_s"])

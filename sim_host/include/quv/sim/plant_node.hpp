@@ -8,6 +8,7 @@
 #include "quv/hal/dronecan_node.hpp"
 #include "quv/hal/seeded_random.hpp"
 #include "quv/sim/actuated_plant.hpp"
+#include "quv/sim/nav_sensor.hpp"
 
 namespace quv::sim {
 
@@ -25,19 +26,6 @@ struct PlantNodeCounters {
   uint32_t esc_commands_rejected = 0; // from another node, or fewer than 4 elements
   uint32_t fc_status = 0;             // NodeStatus messages of the flight controller
   uint32_t undecodable = 0;
-};
-
-/// Navigation errors the plant node's sensor adds (fault injection; none by default): white noise
-/// of these standard deviations, and outliers, samples whose position jumps by outlier_m on
-/// every axis (sign drawn per axis).
-struct NavNoise {
-  double position_m = 0.0;
-  double attitude_rad = 0.0;
-  double velocity_m_s = 0.0;
-  double rate_rad_s = 0.0;
-  double outlier_probability = 0.0;
-  double outlier_m = 0.0;
-  uint64_t seed = 1;
 };
 
 /// What one ESC puts in its uavcan.equipment.esc.Status.

@@ -5,6 +5,7 @@
 
 #include "quv/control/paper_defaults.hpp"
 #include "quv/control/thruster_params.hpp"
+#include "quv/sim/nav_sensor.hpp"
 #include "quv/sim/ocean_current.hpp"
 
 namespace quv::sim {
@@ -20,6 +21,8 @@ struct SimParams {
   ThrusterParams<double> thrusters = default_thrusters();
   // The sea around the plant (still by default).
   OceanCurrentParams current{};
+  // What the controller's navigation state adds to the truth (quv-sim runs; perfect by default).
+  NavSensorParams navigation{};
 };
 
 }  // namespace quv::sim
