@@ -33,3 +33,8 @@ add_test(NAME hil.faults_esc_dropout_and_flood
                  --copy ${CMAKE_CURRENT_SOURCE_DIR}
                  -- sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_faults.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(hil.faults_esc_dropout_and_flood PROPERTIES LABELS "hil;faults" TIMEOUT 360)
+
+# The loopback rig's trajectory, written as quv-plant writes it: the byte-for-byte reference of
+# hil.helix_lockstep_local (three processes over the local bus, no VM).
+add_executable(hil-rig-trajectory hil_rig_trajectory.cpp)
+target_link_libraries(hil-rig-trajectory PRIVATE quv_fw_app quv_sim_node quv_hal_loopback quv_hal_posix)

@@ -1,6 +1,7 @@
 #include <string>
 
 #include "quv/hal/host_can_port.hpp"
+#include "quv/hal/local_bus_dir.hpp"
 #include "quv/hal/serial_stream.hpp"
 #include "quv/slcan/slcan_format.hpp"
 
@@ -9,6 +10,7 @@ namespace quv::hal {
 namespace {
 
 constexpr const char* kPrefix = "slcan:";
+constexpr const char* kLocalPrefix = "local:";
 
 bool parse_unsigned(const std::string& s, std::uint32_t& v) {
   if (s.empty() || s.size() > 9) return false;
@@ -102,8 +104,12 @@ std::string parse_can_port_spec(const std::string& spec, CanPortSpec& out) {
   std::string err;
   if (spec.rfind(kPrefix, 0) == 0) {
     err = parse_slcan(spec.substr(6), out);
+  } else if (spec.rfind(kLocalPrefix, 0) == 0) {
+    out.kind = CanPortSpec::Kind::kLocal;
+    out.iface = spec.substr(6);
+    err = local_bus::check_bus_name(out.iface, local_bus::default_bus_root());
   } else if (spec.empty()) {
-    err = "empty CAN port (expected an interface such as vcan0, or slcan:...)";
+    err = "empty CAN port (expected an interface such as vcan0, local:NAME, or slcan:...)";
   } else {
     out.kind = CanPortSpec::Kind::kSocketCan;
     out.iface = spec;

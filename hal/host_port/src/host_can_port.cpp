@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "quv/hal/local_bus_port.hpp"
 #include "quv/hal/posix_time.hpp"
 #include "quv/hal/serial_stream.hpp"
 #include "quv/hal/slcan_port.hpp"
@@ -28,6 +29,37 @@ class SocketCanHostPort final : public HostCanPort {
  private:
   SocketCanPort port_;
   std::string name_;
+};
+
+class LocalBusHostPort final : public HostCanPort {
+ public:
+  LocalBusHostPort(const std::string& spec_text, const std::string& name)
+      : port_(name), name_(name), error_(port_.ok() ? "" : spec_text + ": " + port_.error()) {}
+  bool send(const CanFrame& frame) override { return port_.send(frame); }
+  bool receive(CanFrame& frame) override { return port_.receive(frame); }
+  CanPortStats stats() const override { return port_.stats(); }
+  bool ok() const override { return port_.ok(); }
+  const std::string& error() const override { return error_; }
+  int native_handle() const override { return port_.native_handle(); }
+  const std::string& name() const override { return name_; }
+  std::string link_counters() const override {
+    std::string out;
+    auto add = [&out](const char* key, uint64_t v) {
+      if (v) out += std::string(" ") + key + "=" + std::to_string(v);
+    };
+    const LocalBusCounters& c = port_.counters();
+    add("local_peer_full", c.peer_full);
+    add("local_stale_removed", c.stale_removed);
+    add("local_peers_gone", c.peers_gone);
+    add("local_bad_packets", c.bad_packets);
+    add("local_connect_failures", c.connect_failures);
+    return out;
+  }
+
+ private:
+  LocalBusPort port_;
+  std::string name_;
+  std::string error_;
 };
 
 // The host side of the open handshake: one command at a time, each answer awaited, so a bell
@@ -179,6 +211,7 @@ std::unique_ptr<HostCanPort> open_can_port(const std::string& spec_text, const S
   std::unique_ptr<FdByteStream> stream;
   switch (spec.kind) {
     case CanPortSpec::Kind::kSocketCan: return std::make_unique<SocketCanHostPort>(spec.iface);
+    case CanPortSpec::Kind::kLocal: return std::make_unique<LocalBusHostPort>(spec_text, spec.iface);
     case CanPortSpec::Kind::kSlcanSerial: stream = std::make_unique<SerialStream>(spec.path, spec.baud); break;
     case CanPortSpec::Kind::kSlcanUnix: stream = std::make_unique<UnixSocketStream>(spec.path); break;
     case CanPortSpec::Kind::kSlcanTcp: stream = std::make_unique<TcpStream>(spec.host, spec.tcp_port); break;

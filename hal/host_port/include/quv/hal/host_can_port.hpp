@@ -1,8 +1,10 @@
 #pragma once
-// One --can argument for every host program: a SocketCAN interface or an SLCAN adapter on a
-// serial device, a Unix socket or TCP. The syntax (hal/slcan/README.md):
+// One --can argument for every host program: a SocketCAN interface, a local bus between the
+// processes of this host, or an SLCAN adapter on a serial device, a Unix socket or TCP. The
+// syntax (hal/slcan/README.md, hal/local_bus/README.md):
 //
-//   vcan0, can0, ...                       SocketCAN (anything without the slcan: prefix)
+//   vcan0, can0, ...                       SocketCAN (anything without a local: or slcan: prefix)
+//   local:NAME                             the local bus NAME (A-Z a-z 0-9 . _ -), no kernel CAN
 //   slcan:/dev/ttyACM0[@BITRATE][,OPTION]  a serial device
 //   slcan:unix:/path/to.sock[@BITRATE]     a Unix-domain stream socket (an emulated UART)
 //   slcan:tcp:HOST:PORT[@BITRATE]          TCP (HOST a name, an IPv4 address or [IPv6])
@@ -28,9 +30,10 @@ namespace quv::hal {
 
 /// The --can help text of quv-fc, quv-plant and quv-cmd.
 inline constexpr const char* kCanPortSpecHelp =
-    "CAN port: a SocketCAN interface (vcan0, can0) or an SLCAN adapter: "
+    "CAN port: a SocketCAN interface (vcan0, can0), a bus between the processes of this host: local:NAME, "
+    "or an SLCAN adapter: "
     "slcan:/dev/ttyACM0[@BITRATE][,baud=N][,noack], slcan:unix:PATH[@BITRATE], slcan:tcp:HOST:PORT[@BITRATE] "
-    "(BITRATE in bit/s, default 1000000; see hal/slcan/README.md)";
+    "(BITRATE in bit/s, default 1000000; see hal/slcan/README.md, hal/local_bus/README.md)";
 
 /// A CanPort a host program can poll() on, and that says whether it opened.
 class HostCanPort : public CanPort {
@@ -40,17 +43,18 @@ class HostCanPort : public CanPort {
   virtual const std::string& error() const = 0;
   /// The descriptor to wait on for received frames.
   virtual int native_handle() const = 0;
-  /// The interface name for logs: the SocketCAN interface, or "slcan0" (what slcand would call it).
+  /// The interface name for logs: the SocketCAN interface, the local bus's NAME, or "slcan0"
+  /// (what slcand would call it).
   virtual const std::string& name() const = 0;
   /// The link's own counters that are not zero, as " name=value" pairs (SLCAN acks, bells,
-  /// rejected lines by reason); empty for SocketCAN.
+  /// rejected lines by reason; the local bus's losses and stale peers); empty for SocketCAN.
   virtual std::string link_counters() const = 0;
 };
 
 struct CanPortSpec {
-  enum class Kind { kSocketCan, kSlcanSerial, kSlcanUnix, kSlcanTcp };
+  enum class Kind { kSocketCan, kSlcanSerial, kSlcanUnix, kSlcanTcp, kLocal };
   Kind kind = Kind::kSocketCan;
-  std::string iface;             // kSocketCan
+  std::string iface;             // kSocketCan; kLocal: the bus NAME
   std::string path;              // kSlcanSerial: the device; kSlcanUnix: the socket
   std::string host;              // kSlcanTcp
   std::uint16_t tcp_port = 0;    // kSlcanTcp
