@@ -38,3 +38,9 @@ set_tests_properties(hil.faults_esc_dropout_and_flood PROPERTIES LABELS "hil;fau
 # hil.helix_lockstep_local (three processes over the local bus, no VM).
 add_executable(hil-rig-trajectory hil_rig_trajectory.cpp)
 target_link_libraries(hil-rig-trajectory PRIVATE quv_fw_app quv_sim_node quv_hal_loopback quv_hal_posix)
+
+# The helix of hil.helix_lockstep as three processes over the local bus (no kernel CAN, no VM),
+# at the same tolerances, and byte for byte the loopback rig's trajectory (hil_local.sh).
+add_test(NAME hil.helix_lockstep_local
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_local.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} helix 200 0.05 0.001)
+set_tests_properties(hil.helix_lockstep_local PROPERTIES LABELS "hil;local-bus" TIMEOUT 600)

@@ -1,18 +1,19 @@
 #!/bin/sh
-# Host-in-the-loop run on vcan0 (busybox ash in the VM, or any POSIX sh where vcan0 exists):
-# quv-plant --lockstep, quv-fc --lockstep and quv-cmd as three processes, then the in-process
-# simulation of the same scenario with the same thruster model, then hil-compare.
-# usage: hil_run.sh BIN_DIR OUT_DIR SCENARIO DURATION_S TOL_WHOLE_M TOL_AFTER_100S_M LOG_BYTES
+# Host-in-the-loop run on vcan0 (busybox ash in the VM, or any POSIX sh where vcan0 exists), or
+# on any other --can port (local:NAME, hil_local.sh): quv-plant --lockstep, quv-fc --lockstep and
+# quv-cmd as three processes, then the in-process simulation of the same scenario with the same
+# thruster model, then hil-compare.
+# usage: hil_run.sh BIN_DIR OUT_DIR SCENARIO DURATION_S TOL_WHOLE_M TOL_AFTER_100S_M LOG_BYTES [CAN]
 set -u
-B=$1; O=$2; S=$3; D=$4; TOL=$5; TOL_STEADY=$6; LOG_BYTES=$7
+B=$1; O=$2; S=$3; D=$4; TOL=$5; TOL_STEADY=$6; LOG_BYTES=$7; CAN=${8:-vcan0}
 mkdir -p "$O"
 start=$(date +%s)
-"$B/quv-plant" --can vcan0 --lockstep --start-on-arm --scenario "$S" --duration "$D" --out "$O/hil" \
+"$B/quv-plant" --can "$CAN" --lockstep --start-on-arm --scenario "$S" --duration "$D" --out "$O/hil" \
   --log "$O/plant.log" 2>"$O/plant.err" &
 plant=$!
-"$B/quv-fc" --can vcan0 --lockstep --status-every 0 --log "$O/fc.log" 2>"$O/fc.err" &
+"$B/quv-fc" --can "$CAN" --lockstep --status-every 0 --log "$O/fc.log" 2>"$O/fc.err" &
 fc=$!
-"$B/quv-cmd" --can vcan0 --timeout 30 fly --trajectory "$S"
+"$B/quv-cmd" --can "$CAN" --timeout 30 fly --trajectory "$S"
 cmd_rc=$?
 wait $plant
 plant_rc=$?
