@@ -154,9 +154,11 @@ int main(int argc, char** argv) {
         node.poll(0);
       }
     }
-    // Let the answers to the repeated states die out, so the first answer taken is to t = 0.
+    // Lockstep: let the answers to the repeated states die out, so the first answer taken is to
+    // t = 0. In real time the flight controller commands every period whatever it hears, so the
+    // bus never goes quiet (waiting for it hung the run, the navigation going stale meanwhile).
     uint64_t quiet_since = wall.now_us();
-    while (wall.now_us() - quiet_since < 200'000) {
+    while (lockstep && wall.now_us() - quiet_since < 200'000) {
       if (hal::wait_readable(can->native_handle(), 20) && node.poll(0) >= 0) quiet_since = wall.now_us();
     }
   }

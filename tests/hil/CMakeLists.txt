@@ -44,3 +44,8 @@ target_link_libraries(hil-rig-trajectory PRIVATE quv_fw_app quv_sim_node quv_hal
 add_test(NAME hil.helix_lockstep_local
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_local.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} helix 200 0.05 0.001)
 set_tests_properties(hil.helix_lockstep_local PROPERTIES LABELS "hil;local-bus" TIMEOUT 600)
+
+# Real time over the local bus: quv-plant --start-on-arm starts once the FC is armed (3 s of wall time).
+add_test(NAME hil.realtime_start_on_arm_local
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_realtime_local.sh ${CMAKE_BINARY_DIR}/bin 3)
+set_tests_properties(hil.realtime_start_on_arm_local PROPERTIES LABELS "hil;local-bus" TIMEOUT 180)
