@@ -1,5 +1,6 @@
 # Host-in-the-loop: quv-plant, quv-fc and quv-cmd as separate processes over SocketCAN vcan0 (in a
-# throwaway VM where this kernel has no CAN), compared with the in-process simulation.
+# throwaway VM where this kernel has no CAN), or over the local bus (no VM; at the end), compared
+# with the in-process simulation.
 add_executable(hil-compare hil_compare.cpp)
 target_link_libraries(hil-compare PRIVATE quv_sim)
 
