@@ -146,5 +146,14 @@ TEST(LocalBusDir, TheFolderIsCreatedPrivateAndAnyOtherIsRefused) {
   EXPECT_NE(local_bus::make_private_root(tmp.top() + "/missing/parent").find("cannot create"), std::string::npos);
 }
 
+// Only root can give a folder to another user; elsewhere this one is skipped.
+TEST(LocalBusDir, AFolderOfAnotherUserIsRefused) {
+  testing::TempRoot tmp;
+  ASSERT_EQ(mkdir(tmp.root().c_str(), 0700), 0);
+  if (chown(tmp.root().c_str(), getuid() + 1, getgid()) != 0) GTEST_SKIP() << "not root: cannot chown";
+  const std::string err = local_bus::make_private_root(tmp.root());
+  EXPECT_NE(err.find("belongs to user " + std::to_string(getuid() + 1)), std::string::npos) << err;
+}
+
 }  // namespace
 }  // namespace quv::hal

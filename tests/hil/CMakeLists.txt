@@ -47,6 +47,6 @@ add_test(NAME hil.helix_lockstep_local
 set_tests_properties(hil.helix_lockstep_local PROPERTIES LABELS "hil;local-bus" TIMEOUT 600)
 
 # Real time over the local bus: quv-plant --start-on-arm starts once the FC is armed (3 s of wall time).
-add_test(NAME hil.realtime_start_on_arm_local
+add_test(NAME hil.local_realtime_start_on_arm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_realtime_local.sh ${CMAKE_BINARY_DIR}/bin 3)
-set_tests_properties(hil.realtime_start_on_arm_local PROPERTIES LABELS "hil;local-bus" TIMEOUT 180)
+set_tests_properties(hil.local_realtime_start_on_arm PROPERTIES LABELS "hil;local-bus" TIMEOUT 180)

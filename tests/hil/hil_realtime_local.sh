@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ctest `hil.realtime_start_on_arm_local`: the README's walkthrough without --lockstep, over the
+# ctest `hil.local_realtime_start_on_arm`: the README's walkthrough without --lockstep, over the
 # local bus: quv-plant --start-on-arm in real time starts when quv-cmd has armed the flight
 # controller and flies the whole DURATION_S. (It used to wait for a quiet bus first, which a
 # real-time flight controller, commanding every period, never gives: the run hung at t = 0.)

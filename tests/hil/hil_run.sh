@@ -30,6 +30,10 @@ echo "hil: $steps lockstep steps of simulated time in $((end - start)) s wall"
 "$B/quv-sim" run --scenario "$S" --actuators thrusters --dt 0.001 --duration "$D" --no-plots --out "$O/inproc" >/dev/null || exit 1
 "$B/hil-compare" "$O/hil/trajectory.csv" "$O/inproc/trajectory.csv" "$TOL" "$TOL_STEADY"
 rc=$?
+# The trajectory's hash, for a byte-for-byte comparison outside the VM (hil_test.sh).
+if command -v sha256sum >/dev/null 2>&1; then
+  echo "hil: trajectory sha256 $(sha256sum <"$O/hil/trajectory.csv" | cut -d' ' -f1)"
+fi
 # The head of each bus log, for the independent decoder on the host.
 for f in fc plant; do
   echo "----- BEGIN $f.log"

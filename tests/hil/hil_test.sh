@@ -30,4 +30,15 @@ done
 python3 "$src/tools/dronecan/check_candump.py" --quiet \
   --require uavcan.equipment.esc.RawCommand,uavcan.protocol.NodeStatus,uavcan.equipment.esc.Status,quv.NavigationState,quv.ArmCommand,quv.TrajectoryCommand \
   "$work/fc.log" "$work/plant.log"
+# Byte for byte the in-process loopback rig's trajectory, as hil.helix_lockstep_local asserts of
+# the local bus? Said, not asserted: the VM's emulated CPU may take other glibc libm paths
+# (no FMA) than the host's, so equal bytes are not promised; hil-compare's figures are the test.
+vm_hash=$(sed -n 's/^hil: trajectory sha256 //p' "$work/run.txt")
+if [ -n "$vm_hash" ] && "$bin/hil-rig-trajectory" "$scenario" "$duration" "$work/rig.csv"; then
+  if [ "$vm_hash" = "$(sha256sum <"$work/rig.csv" | cut -d' ' -f1)" ]; then
+    echo "hil: the trajectory over SocketCAN is byte for byte the loopback rig's (and so the local bus run's)"
+  else
+    echo "hil: note: the trajectory over SocketCAN differs from the loopback rig's in its bytes"
+  fi
+fi
 echo "hil: ok"
