@@ -143,5 +143,23 @@ TEST(LocalBusProcesses, TwoProcessesStartingAtOnceFindEachOther) {
   }
 }
 
+// One process joins and leaves a bus over and over (the last one out removes the folder) while
+// another does the same: a port that finds the folder gone under it makes it again.
+TEST(LocalBusProcesses, JoiningWhileTheLastPortLeavesAlwaysOpens) {
+  TempRoot tmp;
+  auto churn = [&tmp] {
+    int failures = 0;
+    for (int i = 0; i < 100; ++i) {
+      LocalBusPort port("churn", tmp.options());
+      failures += !port.ok();
+    }
+    return failures;
+  };
+  const pid_t child = spawn([&] { return churn() == 0 ? 0 : 1; });
+  EXPECT_EQ(churn(), 0);
+  EXPECT_EQ(exit_status(child), 0);
+  EXPECT_FALSE(std::filesystem::exists(tmp.root() + "/churn"));
+}
+
 }  // namespace
 }  // namespace quv::hal
