@@ -1,5 +1,6 @@
 # Host-in-the-loop: quv-plant, quv-fc and quv-cmd as separate processes over SocketCAN vcan0 (in a
-# throwaway VM where this kernel has no CAN), compared with the in-process simulation.
+# throwaway VM where this kernel has no CAN), or over the local bus (no VM; at the end), compared
+# with the in-process simulation.
 add_executable(hil-compare hil_compare.cpp)
 target_link_libraries(hil-compare PRIVATE quv_sim)
 
@@ -37,3 +38,19 @@ set_tests_properties(hil.faults_esc_dropout_and_flood PROPERTIES LABELS "hil;fau
 # A parameter set over the bus (a DroneCAN tool, before arming) changes the flight.
 quv_test(test_params_in_flight closed-loop test_params_in_flight.cpp)
 target_link_libraries(test_params_in_flight PRIVATE quv_fw_app quv_sim_node quv_hal_loopback quv_hal_posix)
+
+# The loopback rig's trajectory, written as quv-plant writes it: the byte-for-byte reference of
+# hil.helix_lockstep_local (three processes over the local bus, no VM).
+add_executable(hil-rig-trajectory hil_rig_trajectory.cpp)
+target_link_libraries(hil-rig-trajectory PRIVATE quv_fw_app quv_sim_node quv_hal_loopback quv_hal_posix)
+
+# The helix of hil.helix_lockstep as three processes over the local bus (no kernel CAN, no VM),
+# at the same tolerances, and byte for byte the loopback rig's trajectory (hil_local.sh).
+add_test(NAME hil.helix_lockstep_local
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_local.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} helix 200 0.05 0.001)
+set_tests_properties(hil.helix_lockstep_local PROPERTIES LABELS "hil;local-bus" TIMEOUT 600)
+
+# Real time over the local bus: quv-plant --start-on-arm starts once the FC is armed (3 s of wall time).
+add_test(NAME hil.local_realtime_start_on_arm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_realtime_local.sh ${CMAKE_BINARY_DIR}/bin 3)
+set_tests_properties(hil.local_realtime_start_on_arm PROPERTIES LABELS "hil;local-bus" TIMEOUT 180)
