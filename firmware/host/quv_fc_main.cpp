@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   std::vector<int> commanders{100};
   double rate_hz = 100.0, duration_s = 0.0, status_every_s = 5.0, lockstep_timeout_s = 5.0;
   bool lockstep = false;
-  app.add_option("--can", iface, hal::kCanPortSpecHelp)->required();
+  app.add_option("--can", iface, hal::kCanPortSpecHelp)->required()->check(hal::can_port_spec_problem);
   app.add_option("--node-id", node_id, "this node's DroneCAN node ID")->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--params", params_path,
                  "parameter file (JSON, DroneCAN names): read at the start if it exists, written by a param save "

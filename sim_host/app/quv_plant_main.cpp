@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   double dt_s = 0.001, nav_hz = 100.0, esc_status_hz = 10.0, duration_s = 0.0, answer_timeout_s = 5.0,
          esc_timeout_s = kEscCommandTimeout_s;
   bool lockstep = false, start_on_arm = false;
-  app.add_option("--can", iface, hal::kCanPortSpecHelp)->required();
+  app.add_option("--can", iface, hal::kCanPortSpecHelp)->required()->check(hal::can_port_spec_problem);
   app.add_option("--node-id", node_id, "this node's ID (navigation and ESCs)")->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--fc-node", fc_node, "the flight controller's node ID")->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--scenario", scenario_name, "helix | aggressive | depth: the initial state, and the reference the log compares with")

@@ -48,6 +48,16 @@ expect_usage_error "--esc-status-hz: 'nan'" quv-bus-report --esc-status-hz nan
 expect_usage_error "--listen is required" quv-can-hub
 expect_usage_error "--rate: '0'" quv-can-flood --can vcan0 --rate 0
 expect_usage_error "--duration: 'nan'" quv-can-flood --can vcan0 --duration nan
+# A --can that does not parse is bad usage in every program that takes one (one that parses but
+# does not open is a failure, status 1).
+expect_usage_error "the local bus name 'a/b' has the character '/'" quv-fc --can local:a/b
+expect_usage_error "local:" quv-plant --can local:
+expect_usage_error "slcan:" quv-cmd --can slcan: status
+expect_usage_error "local:.." quv-can-flood --can local:..
+# quv-cmd's parameter commands: a name and a value are needed.
+expect_usage_error "NAME is required" quv-cmd --can vcan0 param get
+expect_usage_error "VALUE is required" quv-cmd --can vcan0 param set controller.outer.k1
+expect_usage_error "A subcommand is required" quv-cmd --can vcan0 param
 expect_usage_error "unknown scenario" quv-sim run --scenario spiral --no-plots --out /tmp/quv-cli-unused
 
 # quv-plant's output folder is made before the run: one that cannot be is an error at once

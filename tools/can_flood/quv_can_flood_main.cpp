@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   std::string iface;
   double rate = 5000.0, duration_s = 10.0;
   int node_id = 77, data_type_id = 1999;
-  app.add_option("--can", iface, hal::kCanPortSpecHelp)->required();
+  app.add_option("--can", iface, hal::kCanPortSpecHelp)->required()->check(hal::can_port_spec_problem);
   app.add_option("--rate", rate, "frames per second")->check(cli::finite_range(1, 1e6))->capture_default_str();
   app.add_option("--duration", duration_s, "how long, s")->check(cli::positive_finite())->capture_default_str();
   app.add_option("--node-id", node_id, "source node ID of the frames")->check(CLI::Range(1, 127))->capture_default_str();

@@ -89,7 +89,7 @@ int run(int argc, char** argv) {
   std::string iface;
   int node_id = 100, fc_node = 10;
   double timeout_s = 3.0;
-  app.add_option("--can", iface, hal::kCanPortSpecHelp)->required();
+  app.add_option("--can", iface, hal::kCanPortSpecHelp)->required()->check(hal::can_port_spec_problem);
   app.add_option("--node-id", node_id, "this tool's node ID (quv-fc accepts commands from --commander nodes)")
       ->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--fc-node", fc_node, "the flight controller's node ID")->check(CLI::Range(1, 127))->capture_default_str();

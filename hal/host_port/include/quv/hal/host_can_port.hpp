@@ -66,6 +66,12 @@ struct CanPortSpec {
 
 /// Parses a --can argument. Returns "" on success, else one line naming the problem.
 std::string parse_can_port_spec(const std::string& spec, CanPortSpec& out);
+/// The same check alone, for a command line's validator: a --can that does not parse is bad
+/// usage (exit status 2), one that parses but does not open is a failure (1).
+inline std::string can_port_spec_problem(const std::string& spec) {
+  CanPortSpec ignored;
+  return parse_can_port_spec(spec, ignored);
+}
 
 struct SlcanOpenTiming {
   int attempts = 5;             // open sequences tried before giving up
