@@ -264,3 +264,6 @@ template <class T> T sig_pow_gains(T x, T a, T b) { return SignedPowerPair<T>(a,
 template <class T> RatioPowers<T> sig_pow_pair_gains(T x, T a, T b) { return SignedPowerPair<T>(a, b)(x); }
 
 }  // namespace quv::sm
+
+// Fixed<F>'s powers and its SignedPowerPair, before any law template instantiates it.
+#include "quv/control/fixed_power.hpp"

@@ -72,3 +72,8 @@ template <class T> T sat(T s, T boundary) {
 template <class T> T clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
 }  // namespace quv::sm
+
+// Fixed<F>'s overloads, declared here so that they precede every law template: the law calls
+// sm::sin(x) qualified, and a qualified call in a template binds to the overloads declared before
+// the template (fixed_math.hpp).
+#include "quv/control/fixed_math.hpp"
