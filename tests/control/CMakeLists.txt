@@ -13,4 +13,5 @@ quv_test(test_allocation unit test_allocation.cpp)
 quv_test(test_rational_power unit test_rational_power.cpp)
 quv_test(test_paper_defaults unit test_paper_defaults.cpp)
 quv_test(test_portable_math unit test_portable_math.cpp)
-quv_test(test_fixed unit test_fixed_point.cpp test_fixed_trig.cpp test_fixed_math.cpp test_fixed_power.cpp)
+quv_test(test_fixed unit test_fixed_point.cpp test_fixed_trig.cpp test_fixed_math.cpp test_fixed_power.cpp
+                    test_fixed_law.cpp)
