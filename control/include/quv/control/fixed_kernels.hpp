@@ -31,8 +31,14 @@ inline constexpr int64_t kInvLn2Q16 = 94548;
 constexpr int64_t round_shift(int64_t v, int s) {
   return s <= 0 ? v : (v + (int64_t(1) << (s - 1)) + (v < 0 ? -1 : 0)) >> s;
 }
-/// a b / 2^30 to nearest (ties away from zero), for |a b| < 2^62.
-constexpr int64_t mul_q30(int64_t a, int64_t b) { return round_shift(a * b, kQ); }
+/// a b / 2^30 to nearest, ties up (inside a kernel the tie rule does not matter; the symmetric
+/// rule is applied where a result is rounded to the format). Operands and result in int32: one
+/// 32 x 32 -> 64 multiply (SMULL) on the Cortex-M3, for |a b| < 2^61.
+constexpr int32_t mul_q30(int32_t a, int32_t b) {
+  return static_cast<int32_t>((int64_t(a) * b + (int64_t(1) << (kQ - 1))) >> kQ);
+}
+/// 2^30 / n, rounded: the series' coefficients, folded at compile time.
+constexpr int32_t inv_q30(int64_t n) { return static_cast<int32_t>((kOneQ30 + n / 2) / n); }
 /// n / d to nearest, ties away from zero (d != 0).
 constexpr int64_t div_round(int64_t n, int64_t d) {
   const bool negative = (n < 0) != (d < 0);
@@ -56,24 +62,24 @@ constexpr uint32_t turn_phase(uint32_t ax, int frac_bits) {
 }
 
 struct SinCosQ30 {
-  int64_t s, c;
+  int32_t s, c;
 };
 
 /// sin r and cos r, |r| <= pi/4 in Q30: Taylor to r^11 and r^10 (the next terms are 7e-12 and
 /// 1.1e-10 at pi/4, under a Q30 unit).
-constexpr SinCosQ30 sincos_kernel(int64_t r) {
-  const int64_t r2 = mul_q30(r, r);
-  int64_t ps = div_round(-kOneQ30, 39916800);            // -1/11!
-  ps = div_round(kOneQ30, 362880) + mul_q30(r2, ps);      // 1/9!
-  ps = div_round(-kOneQ30, 5040) + mul_q30(r2, ps);       // -1/7!
-  ps = div_round(kOneQ30, 120) + mul_q30(r2, ps);         // 1/5!
-  ps = div_round(-kOneQ30, 6) + mul_q30(r2, ps);          // -1/3!
-  int64_t pc = div_round(-kOneQ30, 3628800);              // -1/10!
-  pc = div_round(kOneQ30, 40320) + mul_q30(r2, pc);       // 1/8!
-  pc = div_round(-kOneQ30, 720) + mul_q30(r2, pc);        // -1/6!
-  pc = div_round(kOneQ30, 24) + mul_q30(r2, pc);          // 1/4!
-  pc = -kOneQ30 / 2 + mul_q30(r2, pc);                    // -1/2!
-  return {r + mul_q30(mul_q30(r, r2), ps), kOneQ30 + mul_q30(r2, pc)};
+constexpr SinCosQ30 sincos_kernel(int32_t r) {
+  const int32_t r2 = mul_q30(r, r);
+  int32_t ps = -inv_q30(39916800);           // -1/11!
+  ps = inv_q30(362880) + mul_q30(r2, ps);    // 1/9!
+  ps = -inv_q30(5040) + mul_q30(r2, ps);     // -1/7!
+  ps = inv_q30(120) + mul_q30(r2, ps);       // 1/5!
+  ps = -inv_q30(6) + mul_q30(r2, ps);        // -1/3!
+  int32_t pc = -inv_q30(3628800);            // -1/10!
+  pc = inv_q30(40320) + mul_q30(r2, pc);     // 1/8!
+  pc = -inv_q30(720) + mul_q30(r2, pc);      // -1/6!
+  pc = inv_q30(24) + mul_q30(r2, pc);        // 1/4!
+  pc = -inv_q30(2) + mul_q30(r2, pc);        // -1/2!
+  return {r + mul_q30(mul_q30(r, r2), ps), static_cast<int32_t>(kOneQ30 + mul_q30(r2, pc))};
 }
 
 /// sin and cos of |x| (raw, F fraction bits) in Q30: the nearest quadrant k of the phase, the
@@ -82,7 +88,7 @@ constexpr SinCosQ30 sincos_abs(uint32_t ax, int frac_bits) {
   const uint32_t phase = turn_phase(ax, frac_bits);
   const uint32_t k = ((phase + (1u << 29)) >> 30) & 3u;  // wraps past a whole turn on purpose
   const int32_t d = static_cast<int32_t>(phase - (k << 30));
-  const int64_t r = round_shift(int64_t(d) * kHalfPiQ32, 32);  // d 2 pi / 2^32 rad, in Q30
+  const int32_t r = static_cast<int32_t>(round_shift(int64_t(d) * kHalfPiQ32, 32));  // d 2 pi / 2^32 rad, in Q30
   const SinCosQ30 v = sincos_kernel(r);
   switch (k) {
     case 0: return {v.s, v.c};
@@ -95,14 +101,14 @@ constexpr SinCosQ30 sincos_abs(uint32_t ax, int frac_bits) {
 // --- atan -----------------------------------------------------------------------------------------
 
 /// atan t for |t| <= tan(pi/12) in Q30: Taylor to t^13 (the next term is 2e-10 at the end).
-constexpr int64_t atan_kernel(int64_t t) {
-  const int64_t t2 = mul_q30(t, t);
-  int64_t p = div_round(kOneQ30, 13);
-  p = div_round(-kOneQ30, 11) + mul_q30(t2, p);
-  p = div_round(kOneQ30, 9) + mul_q30(t2, p);
-  p = div_round(-kOneQ30, 7) + mul_q30(t2, p);
-  p = div_round(kOneQ30, 5) + mul_q30(t2, p);
-  p = div_round(-kOneQ30, 3) + mul_q30(t2, p);
+constexpr int32_t atan_kernel(int32_t t) {
+  const int32_t t2 = mul_q30(t, t);
+  int32_t p = inv_q30(13);
+  p = -inv_q30(11) + mul_q30(t2, p);
+  p = inv_q30(9) + mul_q30(t2, p);
+  p = -inv_q30(7) + mul_q30(t2, p);
+  p = inv_q30(5) + mul_q30(t2, p);
+  p = -inv_q30(3) + mul_q30(t2, p);
   return t + mul_q30(mul_q30(t, t2), p);
 }
 
@@ -113,10 +119,10 @@ inline int leading_zeros(uint32_t v) { return v == 0 ? 32 : __builtin_clz(v); }
 inline int64_t atan_octant(uint32_t mn, uint32_t mx) {
   const int s = leading_zeros(mx) - 1;  // mx to [2^30, 2^31): the quotients keep 30 bits
   const int64_t a = int64_t(mn) << s, b = int64_t(mx) << s;
-  if ((a << 32) <= kTanTwelfthPiQ32 * b) return atan_kernel(div_round(a << kQ, b));
+  if ((a << 32) <= kTanTwelfthPiQ32 * b) return atan_kernel(static_cast<int32_t>(div_round(a << kQ, b)));
   const int64_t num = kSqrt3Q30 * a - (b << kQ);  // |num| < 2^62
   const int64_t den = kSqrt3Q30 * b + (a << kQ);  // < 2^62.5
-  return kSixthPiQ30 + atan_kernel(div_round(num, round_shift(den, kQ)));
+  return kSixthPiQ30 + atan_kernel(static_cast<int32_t>(div_round(num, round_shift(den, kQ))));
 }
 
 /// atan2 of raw values in Q30 (either sign, not both zero).
@@ -131,11 +137,17 @@ inline int64_t atan2_q30(int32_t y, int32_t x) {
 // --- exp, log2 ------------------------------------------------------------------------------------
 
 /// e^r for |r| <= 0.35 in Q30: Taylor to r^9 (the next term is 2.7e-11).
-constexpr int64_t exp_kernel(int64_t r) {
-  int64_t p = div_round(kOneQ30, 362880);
-  const int64_t inv[8] = {40320, 5040, 720, 120, 24, 6, 2, 1};  // 1/8! .. 1/1!
-  for (int64_t n : inv) p = div_round(kOneQ30, n) + mul_q30(r, p);
-  return kOneQ30 + mul_q30(r, p);
+constexpr int32_t exp_kernel(int32_t r) {
+  int32_t p = inv_q30(362880);          // 1/9!
+  p = inv_q30(40320) + mul_q30(r, p);   // 1/8!
+  p = inv_q30(5040) + mul_q30(r, p);
+  p = inv_q30(720) + mul_q30(r, p);
+  p = inv_q30(120) + mul_q30(r, p);
+  p = inv_q30(24) + mul_q30(r, p);
+  p = inv_q30(6) + mul_q30(r, p);
+  p = inv_q30(2) + mul_q30(r, p);
+  p = static_cast<int32_t>(kOneQ30) + mul_q30(r, p);  // 1/1!
+  return static_cast<int32_t>(kOneQ30 + mul_q30(r, p));
 }
 
 /// p 2^k (p in Q30, 0 < p < 2^31) as a raw value with F fraction bits, or -1 if it exceeds int32.
@@ -157,14 +169,14 @@ struct Pow2Q30 {
 constexpr Pow2Q30 exp_split(int64_t x) {
   const int k = static_cast<int>(round_shift(round_shift(x, 14) * kInvLn2Q16, 32));  // x / ln2
   const int64_t r = x - round_shift(int64_t(k) * kLn2Q56, 56 - kQ);
-  return {exp_kernel(r), k};
+  return {exp_kernel(static_cast<int32_t>(r)), k};
 }
 
 /// 2^y for y in Q30: y = k + f, |f| <= 1/2, 2^f = e^(f ln2).
 constexpr Pow2Q30 exp2_split(int64_t y) {
   const int64_t k = round_shift(y, kQ);
-  const int64_t f = y - (k << kQ);
-  return {exp_kernel(mul_q30(f, kLn2Q30)), static_cast<int>(k)};
+  const int32_t f = static_cast<int32_t>(y - (k << kQ));
+  return {exp_kernel(mul_q30(f, static_cast<int32_t>(kLn2Q30))), static_cast<int>(k)};
 }
 
 /// log2 of ax 2^-F (ax > 0) in Q30: ax = m 2^e with m in [1/sqrt2, sqrt2), z = (m - 1)/(m + 1) in
@@ -178,15 +190,15 @@ inline int64_t log2_q30(uint32_t ax, int frac_bits) {
     c = 2 * kOneQ30;  // m/2 - 1 over m/2 + 1, without losing m's last bit
     ++e;
   }
-  const int64_t z = div_round((m - c) << kQ, m + c);
-  const int64_t z2 = mul_q30(z, z);
-  int64_t p = div_round(kOneQ30, 11);
-  p = div_round(kOneQ30, 9) + mul_q30(z2, p);
-  p = div_round(kOneQ30, 7) + mul_q30(z2, p);
-  p = div_round(kOneQ30, 5) + mul_q30(z2, p);
-  p = div_round(kOneQ30, 3) + mul_q30(z2, p);
-  const int64_t ln_m = 2 * (z + mul_q30(mul_q30(z, z2), p));
-  return (int64_t(e) << kQ) + mul_q30(ln_m, kLog2eQ30);
+  const int32_t z = static_cast<int32_t>(div_round((m - c) << kQ, m + c));
+  const int32_t z2 = mul_q30(z, z);
+  int32_t p = inv_q30(11);
+  p = inv_q30(9) + mul_q30(z2, p);
+  p = inv_q30(7) + mul_q30(z2, p);
+  p = inv_q30(5) + mul_q30(z2, p);
+  p = inv_q30(3) + mul_q30(z2, p);
+  const int32_t ln_m = 2 * (z + mul_q30(mul_q30(z, z2), p));
+  return (int64_t(e) << kQ) + mul_q30(ln_m, static_cast<int32_t>(kLog2eQ30));
 }
 
 // --- sqrt -----------------------------------------------------------------------------------------
