@@ -23,7 +23,7 @@ using Q16 = quv::Fixed<16>;
 struct Ratio {
   int a, b;
 };
-constexpr Ratio kRatios[] = {{9, 7}, {5, 3}, {7, 5}, {13, 7}, {11, 9}, {3, 2}, {1, 2}, {1, 1}, {0, 1}, {2, 1}, {199, 99}};
+constexpr Ratio kRatios[] = {{9, 7}, {5, 3}, {7, 5}, {13, 7}, {11, 9}, {3, 2}, {1, 2}, {1, 1}, {0, 1}, {2, 1}, {197, 99}};
 
 // The stated bound for a result `want` = x^r, y = r log2 x.
 long double bound(long double want, long double y) { return 0.5L + std::ldexp((1 + std::fabs(y)) * want, 16 - 25); }
@@ -83,6 +83,15 @@ TEST(FixedRatioPower, GoldenValuesAndIntegerExponents) {
   EXPECT_EQ(sm::pow_ratio(Q16(2), 9, 7).raw(), 159779);
   EXPECT_EQ(sm::sig_pow_ratio(Q16(-2), 9, 7).raw(), -159779);
   EXPECT_EQ(sm::pow_ratio_pair(Q16(-1), 9, 7).first.flags(), quv::kFixInvalid);
+}
+
+TEST(FixedRatioPower, ExponentsOutsideTheDomainAreInvalidNotACrash) {
+  for (const Ratio& q : {Ratio{1, 0}, Ratio{1, -3}, Ratio{-1, 3}, Ratio{7, 3}, Ratio{1, 65536}}) {
+    const sm::RatioPowers<Q16> p = sm::pow_ratio_pair(Q16(2), q.a, q.b);
+    EXPECT_EQ(p.first.raw(), 0);
+    EXPECT_EQ(p.first.flags(), quv::kFixInvalid) << q.a << "/" << q.b;
+    EXPECT_EQ(p.second.flags(), quv::kFixInvalid);
+  }
 }
 
 TEST(FixedSignedPowerPair, OddToTheLastBitAndZeroAtZero) {

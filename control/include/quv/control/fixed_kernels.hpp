@@ -8,6 +8,8 @@
 // mathematical ones rounded to nearest at the scale their name says (checked in test_fixed_*.cpp).
 #include <cstdint>
 
+#include "quv/control/fixed_divide.hpp"
+
 namespace quv::fixed_detail {
 
 inline constexpr int kQ = 30;
@@ -39,14 +41,6 @@ constexpr int32_t mul_q30(int32_t a, int32_t b) {
 }
 /// 2^30 / n, rounded: the series' coefficients, folded at compile time.
 constexpr int32_t inv_q30(int64_t n) { return static_cast<int32_t>((kOneQ30 + n / 2) / n); }
-/// n / d to nearest, ties away from zero (d != 0).
-constexpr int64_t div_round(int64_t n, int64_t d) {
-  const bool negative = (n < 0) != (d < 0);
-  const uint64_t un = n < 0 ? uint64_t(-n) : uint64_t(n), ud = d < 0 ? uint64_t(-d) : uint64_t(d);
-  const int64_t q = static_cast<int64_t>((un + ud / 2) / ud);
-  return negative ? -q : q;
-}
-
 /// Q30 value -> format with F fraction bits (F <= 30), rounded.
 constexpr int64_t q30_to_format(int64_t v, int frac_bits) { return round_shift(v, kQ - frac_bits); }
 
@@ -119,10 +113,12 @@ inline int leading_zeros(uint32_t v) { return v == 0 ? 32 : __builtin_clz(v); }
 inline int64_t atan_octant(uint32_t mn, uint32_t mx) {
   const int s = leading_zeros(mx) - 1;  // mx to [2^30, 2^31): the quotients keep 30 bits
   const int64_t a = int64_t(mn) << s, b = int64_t(mx) << s;
-  if ((a << 32) <= kTanTwelfthPiQ32 * b) return atan_kernel(static_cast<int32_t>(div_round(a << kQ, b)));
-  const int64_t num = kSqrt3Q30 * a - (b << kQ);  // |num| < 2^62
+  if ((a << 32) <= kTanTwelfthPiQ32 * b) return atan_kernel(static_cast<int32_t>(div_round_32(a << kQ, b)));
+  const int64_t num = kSqrt3Q30 * a - (b << kQ);  // in (-b 2^30, 0.74 b 2^30): |num| < 2^61
   const int64_t den = kSqrt3Q30 * b + (a << kQ);  // < 2^62.5
-  return kSixthPiQ30 + atan_kernel(static_cast<int32_t>(div_round(num, round_shift(den, kQ))));
+  // t in Q31 as num / (den 2^-31), the divisor in 32 bits, then to Q30.
+  const int64_t t_q31 = div_round_32(num, round_shift(den, 31));
+  return kSixthPiQ30 + atan_kernel(static_cast<int32_t>(round_shift(t_q31, 1)));
 }
 
 /// atan2 of raw values in Q30 (either sign, not both zero).
@@ -190,7 +186,7 @@ inline int64_t log2_q30(uint32_t ax, int frac_bits) {
     c = 2 * kOneQ30;  // m/2 - 1 over m/2 + 1, without losing m's last bit
     ++e;
   }
-  const int32_t z = static_cast<int32_t>(div_round((m - c) << kQ, m + c));
+  const int32_t z = static_cast<int32_t>(div_round_32((m - c) << kQ, m + c));
   const int32_t z2 = mul_q30(z, z);
   int32_t p = inv_q30(11);
   p = inv_q30(9) + mul_q30(z2, p);
@@ -218,6 +214,35 @@ constexpr IsqrtResult isqrt64(uint64_t n) {
       root >>= 1;
     }
     bit >>= 2;
+  }
+  return {root, rem};
+}
+
+/// The same for n = hi 2^32 + lo < 2^56 on 32-bit words (the remainder stays below 2^30): about
+/// half the work of isqrt64 on a 32-bit core.
+constexpr IsqrtResult isqrt_words(uint32_t hi, uint32_t lo) {
+  uint32_t root = 0, rem = 0;
+  const uint32_t words[2] = {hi, lo};
+  for (int w = 0; w < 2; ++w) {
+    uint32_t bits = words[w];
+    int pairs = 16;
+    if (w == 0 && root == 0) {  // skip the leading zero pairs of the top word
+      const int lead = hi == 0 ? 32 : __builtin_clz(hi);
+      pairs -= lead / 2;
+      bits <<= (lead / 2) * 2 % 32;
+      if (lead == 32) pairs = 0;
+    }
+    for (int i = 0; i < pairs; ++i) {
+      rem = (rem << 2) | (bits >> 30);
+      bits <<= 2;
+      const uint32_t trial = (root << 2) | 1u;
+      if (rem >= trial) {
+        rem -= trial;
+        root = (root << 1) | 1u;
+      } else {
+        root <<= 1;
+      }
+    }
   }
   return {root, rem};
 }

@@ -36,7 +36,9 @@ template <int F> constexpr bool isfinite(Fixed<F> x) { return (x.flags() & kFixN
 template <int F> Fixed<F> sqrt(Fixed<F> x) {
   if (x.raw() < 0) return Fixed<F>::from_raw(0, static_cast<uint8_t>(x.flags() | kFixInvalid));
   // sqrt(raw 2^-F) 2^F = sqrt(raw 2^F); n - s^2 > s exactly when n > (s + 1/2)^2 (no ties: n, s integers).
-  const fixed_detail::IsqrtResult r = fixed_detail::isqrt64(uint64_t(x.raw()) << F);
+  const uint64_t n = uint64_t(x.raw()) << F;
+  const fixed_detail::IsqrtResult r = F <= 24 ? fixed_detail::isqrt_words(uint32_t(n >> 32), uint32_t(n))
+                                              : fixed_detail::isqrt64(n);
   return Fixed<F>::from_raw(static_cast<int64_t>(r.root + (r.rem > r.root ? 1 : 0)), x.flags());
 }
 
@@ -78,8 +80,9 @@ template <int F> Fixed<F> tan(Fixed<F> x) {
   using namespace fixed_math_detail;
   const fixed_detail::SinCosQ30 v = fixed_detail::sincos_abs(magnitude(x), F);
   const int64_t s = x.raw() < 0 ? -v.s : v.s;
-  if (v.c == 0) return Fixed<F>::from_raw(s < 0 ? INT64_MIN / 2 : INT64_MAX / 2, x.flags());
-  return Fixed<F>::from_raw(fixed_detail::div_round(s << F, v.c), x.flags());
+  if (v.c == 0 || fixed_detail::quotient_exceeds_31_bits(s << F, v.c))
+    return Fixed<F>::from_raw((s < 0) != (v.c < 0) ? INT64_MIN / 2 : INT64_MAX / 2, x.flags());
+  return Fixed<F>::from_raw(fixed_detail::div_round_32(s << F, v.c), x.flags());
 }
 
 template <int F> Fixed<F> atan2(Fixed<F> y, Fixed<F> x) {
@@ -112,7 +115,7 @@ template <int F> Fixed<F> tanh(Fixed<F> x) {
   if (a < (uint32_t(12) << F)) {
     const Pow2Q30 e2 = exp_split(-(int64_t(a) << (kQ + 1 - F)));  // e^-2|x| = p 2^k, k <= 0
     const int64_t e = round_shift(e2.p, -e2.k);
-    t = div_round((kOneQ30 - e) << kQ, kOneQ30 + e);
+    t = div_round_32((kOneQ30 - e) << kQ, kOneQ30 + e);
   }
   return fixed_math_detail::from_q30<F>(x.raw() < 0 ? -t : t, x.flags());
 }

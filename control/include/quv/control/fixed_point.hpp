@@ -6,7 +6,8 @@
 // Arithmetic: + - * / and negation saturate at +-kMaxRaw LSB. The range is symmetric (the raw
 // value INT32_MIN is never produced), so negation and abs cannot overflow and -(a*b) == (-a)*b
 // exactly. Products and quotients are formed exactly in int64 and rounded once to the nearest LSB,
-// ties away from zero (the symmetric rule: an odd function stays odd to the last bit).
+// ties away from zero (the symmetric rule: an odd function stays odd to the last bit). Division
+// uses 32-bit divides only (fixed_divide.hpp): the Cortex-M3 has no 64-bit divide.
 //
 // Saturation never goes unnoticed, without globals: every value carries sticky flags (FixedFlag),
 // and every operation ORs its operands' flags into its result and adds its own. A controller output
@@ -24,6 +25,8 @@
 // C++20, arithmetic on every compiler this project builds with).
 #include <cstdint>
 #include <type_traits>
+
+#include "quv/control/fixed_divide.hpp"
 
 namespace quv {
 
@@ -93,7 +96,10 @@ template <int FracBits> class Fixed {
       const uint8_t z = static_cast<uint8_t>(f | kFixDivByZero);
       return a.raw_ == 0 ? Fixed(0, z) : Fixed(a.raw_ > 0 ? kMaxRaw : -kMaxRaw, z);
     }
-    return from_raw(divide_round(int64_t(a.raw_) * kOne, b.raw_), f);
+    const int64_t n = int64_t(a.raw_) * kOne;
+    if (fixed_detail::quotient_exceeds_31_bits(n, b.raw_))
+      return Fixed((a.raw_ < 0) != (b.raw_ < 0) ? -kMaxRaw : kMaxRaw, static_cast<uint8_t>(f | kFixOverflow));
+    return from_raw(fixed_detail::div_round_32(n, b.raw_), f);
   }
   constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
   constexpr Fixed& operator-=(Fixed b) { return *this = *this - b; }
@@ -111,13 +117,6 @@ template <int FracBits> class Fixed {
   /// negative v, then an arithmetic shift.
   static constexpr int64_t round_shift(int64_t v, int s) {
     return (v + (int64_t(1) << (s - 1)) + (v < 0 ? -1 : 0)) >> s;
-  }
-  /// n / d rounded to nearest, ties away from zero (d != 0, |n| + |d|/2 within int64).
-  static constexpr int64_t divide_round(int64_t n, int64_t d) {
-    const bool negative = (n < 0) != (d < 0);
-    const uint64_t un = n < 0 ? uint64_t(-n) : uint64_t(n), ud = d < 0 ? uint64_t(-d) : uint64_t(d);
-    const int64_t q = static_cast<int64_t>((un + ud / 2) / ud);
-    return negative ? -q : q;
   }
 
  private:

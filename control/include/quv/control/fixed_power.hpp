@@ -20,11 +20,13 @@
 
 namespace quv::sm {
 
-/// x^(a/b) and x^(2 - a/b) for x >= 0 and 0 <= a <= 2b, 1 <= b (x < 0: 0 with kFixInvalid).
+/// x^(a/b) and x^(2 - a/b) for x >= 0 and 0 <= a <= 2b, 1 <= b < 2^16.
 template <int F> RatioPowers<Fixed<F>> pow_ratio_pair(Fixed<F> x, int a, int b) {
   using T = Fixed<F>;
   const uint8_t flags = x.flags();
-  if (x.raw() < 0) {
+  // Outside the domain (x < 0, or not 0 <= a <= 2b with 1 <= b < 2^16, which keeps the division
+  // below to three 32-bit divides): 0 with kFixInvalid, never a division by zero.
+  if (x.raw() < 0 || b < 1 || b >= 0x10000 || a < 0 || a > 2 * b) {
     const T bad = T::from_raw(0, static_cast<uint8_t>(flags | kFixInvalid));
     return {bad, bad};
   }
@@ -34,8 +36,9 @@ template <int F> RatioPowers<Fixed<F>> pow_ratio_pair(Fixed<F> x, int a, int b) 
   if (a == 2 * b) return {x * x, one};
   if (x.raw() == 0) return {x, x};  // both exponents are positive here
   const int64_t L = fixed_detail::log2_q30(uint32_t(x.raw()), F);
-  return {fixed_math_detail::exp2_q30<F>(fixed_detail::div_round(L * a, b), flags),
-          fixed_math_detail::exp2_q30<F>(fixed_detail::div_round(L * (2 * b - a), b), flags)};
+  const uint32_t ub = static_cast<uint32_t>(b);
+  return {fixed_math_detail::exp2_q30<F>(fixed_detail::div_round_small(L * a, ub), flags),
+          fixed_math_detail::exp2_q30<F>(fixed_detail::div_round_small(L * (2 * b - a), ub), flags)};
 }
 
 template <int F> Fixed<F> pow_ratio(Fixed<F> x, int a, int b) { return pow_ratio_pair(x, a, b).first; }
