@@ -29,6 +29,10 @@ inline constexpr int64_t kLn2Q56 = 49946518145322874;
 inline constexpr int64_t kLog2eQ30 = 1549082005;
 inline constexpr int64_t kInvLn2Q16 = 94548;
 
+/// v 2^s for either sign of v (a left shift of a negative value is undefined before C++20; the
+/// product compiles to the same shift).
+constexpr int64_t shl(int64_t v, int s) { return v * (int64_t(1) << s); }
+
 /// v / 2^s to nearest, ties away from zero; s = 0 returns v.
 constexpr int64_t round_shift(int64_t v, int s) {
   return s <= 0 ? v : (v + (int64_t(1) << (s - 1)) + (v < 0 ? -1 : 0)) >> s;
@@ -171,7 +175,7 @@ constexpr Pow2Q30 exp_split(int64_t x) {
 /// 2^y for y in Q30: y = k + f, |f| <= 1/2, 2^f = e^(f ln2).
 constexpr Pow2Q30 exp2_split(int64_t y) {
   const int64_t k = round_shift(y, kQ);
-  const int32_t f = static_cast<int32_t>(y - (k << kQ));
+  const int32_t f = static_cast<int32_t>(y - shl(k, kQ));
   return {exp_kernel(mul_q30(f, static_cast<int32_t>(kLn2Q30))), static_cast<int>(k)};
 }
 
@@ -186,7 +190,7 @@ inline int64_t log2_q30(uint32_t ax, int frac_bits) {
     c = 2 * kOneQ30;  // m/2 - 1 over m/2 + 1, without losing m's last bit
     ++e;
   }
-  const int32_t z = static_cast<int32_t>(div_round_32((m - c) << kQ, m + c));
+  const int32_t z = static_cast<int32_t>(div_round_32(shl(m - c, kQ), m + c));
   const int32_t z2 = mul_q30(z, z);
   int32_t p = inv_q30(11);
   p = inv_q30(9) + mul_q30(z2, p);
@@ -194,7 +198,7 @@ inline int64_t log2_q30(uint32_t ax, int frac_bits) {
   p = inv_q30(5) + mul_q30(z2, p);
   p = inv_q30(3) + mul_q30(z2, p);
   const int32_t ln_m = 2 * (z + mul_q30(mul_q30(z, z2), p));
-  return (int64_t(e) << kQ) + mul_q30(ln_m, static_cast<int32_t>(kLog2eQ30));
+  return shl(e, kQ) + mul_q30(ln_m, static_cast<int32_t>(kLog2eQ30));
 }
 
 // --- sqrt -----------------------------------------------------------------------------------------

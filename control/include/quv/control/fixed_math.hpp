@@ -80,9 +80,10 @@ template <int F> Fixed<F> tan(Fixed<F> x) {
   using namespace fixed_math_detail;
   const fixed_detail::SinCosQ30 v = fixed_detail::sincos_abs(magnitude(x), F);
   const int64_t s = x.raw() < 0 ? -v.s : v.s;
-  if (v.c == 0 || fixed_detail::quotient_exceeds_31_bits(s << F, v.c))
+  const int64_t n = fixed_detail::shl(s, F);
+  if (v.c == 0 || fixed_detail::quotient_exceeds_31_bits(n, v.c))
     return Fixed<F>::from_raw((s < 0) != (v.c < 0) ? INT64_MIN / 2 : INT64_MAX / 2, x.flags());
-  return Fixed<F>::from_raw(fixed_detail::div_round_32(s << F, v.c), x.flags());
+  return Fixed<F>::from_raw(fixed_detail::div_round_32(n, v.c), x.flags());
 }
 
 template <int F> Fixed<F> atan2(Fixed<F> y, Fixed<F> x) {
@@ -100,7 +101,7 @@ template <int F> Fixed<F> exp(Fixed<F> x) {
   // Outside [-(F + 2) ln2, 22] the result is 0 or beyond every format: no reduction needed.
   if (x.raw() < -((int64_t(F) + 2) * kLn2Q30 >> (kQ - F))) return Fixed<F>::from_raw(0, x.flags());
   if (x.raw() > (int64_t(22) << F)) return Fixed<F>::from_raw(INT64_MAX / 2, x.flags());
-  const Pow2Q30 e = exp_split(int64_t(x.raw()) << (kQ - F));
+  const Pow2Q30 e = exp_split(shl(x.raw(), kQ - F));
   const int64_t raw = scale_pow2(e.p, e.k, F);
   return Fixed<F>::from_raw(raw < 0 ? INT64_MAX / 2 : raw, x.flags());
 }
