@@ -74,6 +74,9 @@ TEST(FixedConversion, IntegersSaturate) {
   EXPECT_EQ(Q16(-32768).flags(), kFixOverflow);
   EXPECT_EQ(Q16(int64_t(1) << 40).raw(), INT32_MAX);
   EXPECT_EQ(Q16(-7L).raw(), -7 * 65536);
+  EXPECT_EQ(Q16(UINT64_MAX).raw(), INT32_MAX);  // not -1 through a signed cast
+  EXPECT_EQ(Q16(UINT64_MAX).flags(), kFixOverflow);
+  EXPECT_EQ(Q16(uint8_t(200)).raw(), 200 * 65536);
 }
 
 TEST(FixedConversion, ToDoubleIsExactToIntTruncates) {

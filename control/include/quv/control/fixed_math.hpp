@@ -113,7 +113,7 @@ template <int F> Fixed<F> tanh(Fixed<F> x) {
   using namespace fixed_detail;
   const uint32_t a = fixed_math_detail::magnitude(x);
   int64_t t = kOneQ30;
-  if (a < (uint32_t(12) << F)) {
+  if (a < (uint64_t(12) << F)) {
     const Pow2Q30 e2 = exp_split(-(int64_t(a) << (kQ + 1 - F)));  // e^-2|x| = p 2^k, k <= 0
     const int64_t e = round_shift(e2.p, -e2.k);
     t = div_round_32((kOneQ30 - e) << kQ, kOneQ30 + e);

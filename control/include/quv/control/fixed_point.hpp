@@ -51,7 +51,7 @@ template <int FracBits> class Fixed {
 
   constexpr Fixed() = default;
   template <class I, std::enable_if_t<std::is_integral<I>::value && !std::is_same<I, bool>::value, int> = 0>
-  explicit constexpr Fixed(I n) : Fixed(from_integer(static_cast<int64_t>(n))) {}
+  explicit constexpr Fixed(I n) : Fixed(from_integer(clamp_to_int64(n))) {}
   explicit constexpr Fixed(double x) : Fixed(from_double(x)) {}
   explicit constexpr Fixed(float x) : Fixed(from_double(static_cast<double>(x))) {}
   /// From another format: rounded to nearest (ties away from zero), saturating, flags kept.
@@ -123,6 +123,11 @@ template <int FracBits> class Fixed {
   template <int G> friend class Fixed;
   constexpr Fixed(int32_t raw, uint8_t flags) : raw_(raw), flags_(flags) {}
 
+  // An unsigned 64-bit value above INT64_MAX would turn negative in the cast: it saturates first.
+  template <class I> static constexpr int64_t clamp_to_int64(I n) {
+    if (std::is_unsigned<I>::value && static_cast<uint64_t>(n) > uint64_t(INT64_MAX)) return INT64_MAX;
+    return static_cast<int64_t>(n);
+  }
   static constexpr Fixed from_integer(int64_t n) {
     if (n > (kMaxRaw >> FracBits)) return Fixed(kMaxRaw, kFixOverflow);
     if (n < -(kMaxRaw >> FracBits)) return Fixed(-kMaxRaw, kFixOverflow);
