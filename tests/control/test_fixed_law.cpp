@@ -89,4 +89,40 @@ TEST(FixedLaw, BacksteppingFirstStepAgreesWithDouble) {
   expect_agreement<21, quv::BacksteppingInnerLoop>(g, cast(Fixed<21>(0)), 0.004, 0.0004);
 }
 
+// The mechanism item 3 will count with, end to end through the unchanged law: a saturated input
+// marks every output it fed, a NaN input is rejected as in float, and a clean input leaves none.
+TEST(FixedLaw, ASaturatedInputMarksTheOutputsItFedAndANanIsRejected) {
+  using Q = Fixed<16>;
+  const quv::NitsmcGains<Q> g = quv::default_nitsmc_gains().cast<Q>();
+  const TrajectoryPoint<double> rd = quv::builtin_trajectory(quv::BuiltinTrajectory::Helix, 100.0);
+  TrajectoryPoint<Q> ref;
+  for (int i = 0; i < 3; ++i) {
+    ref.pos[i] = Q(rd.pos[i]);
+    ref.vel[i] = Q(rd.vel[i]);
+    ref.acc[i] = Q(rd.acc[i]);
+  }
+  {
+    quv::TrackingController<Q, quv::NitsmcInnerLoop<Q>> law(quv::default_controller_config().cast<Q>(), g);
+    NavState<Q> x = helix_state<Q>();
+    x.zeta = Q(1e6);  // beyond Q15.16's 32768: max with kFixOverflow
+    ASSERT_EQ(x.zeta.flags(), quv::kFixOverflow);
+    const ControlOutput<Q> out = law.step(x, ref, Q(0.01));
+    EXPECT_TRUE(out.ok());  // a saturation is finite: counted, not rejected
+    // zeta enters the position error, hence alpha_w (k1 zeta_b) and alpha_p; U1 and U2 carry it.
+    EXPECT_EQ(out.U_demand.U1.flags() & quv::kFixOverflow, quv::kFixOverflow);
+    EXPECT_EQ(out.U_demand.U2.flags() & quv::kFixOverflow, quv::kFixOverflow);
+    EXPECT_EQ(out.error.zeta_b.flags() & quv::kFixOverflow, quv::kFixOverflow);
+    EXPECT_EQ(out.desired.w_d.flags(), 0);  // the reference did not see the state
+  }
+  {
+    quv::TrackingController<Q, quv::NitsmcInnerLoop<Q>> law(quv::default_controller_config().cast<Q>(), g);
+    NavState<Q> x = helix_state<Q>();
+    x.theta = Q(std::nan(""));
+    const ControlOutput<Q> out = law.step(x, ref, Q(0.01));
+    EXPECT_FALSE(out.ok());
+    EXPECT_NE(out.flags & quv::kCtrlInvalidState, 0u);
+    EXPECT_EQ(out.U.U1.raw(), 0);
+  }
+}
+
 }  // namespace
