@@ -1,11 +1,12 @@
 #pragma once
-// quv::sm's functions for Fixed<F>: what the control law calls on its scalar (abs, isfinite, sqrt,
-// sin, cos, sincos, tan, atan, atan2, exp, tanh, pow). Integer only (fixed_kernels.hpp). Each
-// result carries its arguments' flags plus its own (fixed_point.hpp).
+// quv::sm's functions for Fixed<F>: what the control law calls on its scalar (abs, isfinite, sgn,
+// sat, clamp, sqrt, sin, cos, sincos, tan, atan, atan2, exp, tanh, pow). Integer only
+// (fixed_kernels.hpp). Each result carries its arguments' flags plus its own (fixed_point.hpp).
 //
 // Error bounds, against the exact function of the exact input value, in LSB of the format
 // (2^-F); tests/control/test_fixed_math.cpp and test_fixed_trig.cpp sample each densely over its
-// whole domain for F = 16 (and spot formats 12, 20, 24); docs/fixed_point.md has the measured figures:
+// whole domain for F = 16 (and spot formats 8, 12, 20, 24, 29); docs/fixed_point.md has the measured
+// figures:
 //   sqrt                  correctly rounded (0.5 LSB)
 //   sin, cos              0.5 LSB + 2^-26 absolute, any |x| (the reduction is exact to 2^-32 turn)
 //   atan, atan2           0.5 LSB + 2^-26

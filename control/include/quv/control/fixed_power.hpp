@@ -8,7 +8,7 @@
 // Error bound (tests/control/test_fixed_power.cpp, every raw value of a dense sweep of the whole
 // range of Q15.16): 0.5 LSB + 2^-25 (1 + |y|) x^r, y = r log2 x: the 1/2 LSB of the final
 // rounding and the kernels' relative 2^-28 or so, which matters only for results above 2^8 in
-// Q15.16 (the law's |e2|^(9/7) stays below 1).
+// Q15.16 (the law's |e2|^(9/7) stays below 1 in the helix and aggressive runs).
 //
 // Included at the end of rational_power.hpp (the specialisation must be seen before the law
 // instantiates SignedPowerPair<Fixed<F>>).
