@@ -199,7 +199,7 @@ std::string apply_params(const json& doc, SimParams& out) {
           const Rule probability{[](double x) { return x >= 0 && x <= 1; }, "in [0, 1]"};
           const Rule seed_rule{[](double x) { return x >= 0 && x <= 9007199254740992.0 && std::floor(x) == x; },
                                "a whole number in [0, 2^53]"};
-          std::string err = read_object(
+          std::string problem = read_object(
               nj, "navigation", {{"delay_s", &n.delay_s, kNonNegative}, {"seed", &seed, seed_rule}},
               {{"noise",
                 [&](const json& j) {
@@ -221,7 +221,7 @@ std::string apply_params(const json& doc, SimParams& out) {
                                       {"time_constant_s", &n.bias_time_constant_s, kPositive}});
                 }}});
           n.noise.seed = static_cast<uint64_t>(seed);
-          return err;
+          return problem;
         }},
        {"comment", [](const json&) { return std::string(); }}});
   if (!err.empty()) return err == " must be an object" ? "the parameter file must hold a JSON object" : err;

@@ -6,7 +6,7 @@ target_link_libraries(hil-compare PRIVATE quv_sim)
 
 # 200 s of the helix. Tolerance 0.05 m over the run, 0.001 m after 100 s: the app computes in
 # float (as on the MCU) and the bus carries float32, the in-process run is double; the two part
-# by up to 3.9 cm in the saturated first seconds and by under 0.2 mm after 100 s (measured,
+# by up to 0.17 mm in the saturated first seconds and by under 5 µm after 100 s (measured,
 # docs/bus.md). test_bus_in_the_loop gives the same figures to the last digit without a kernel.
 add_test(NAME hil.helix_lockstep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} helix 200 0.05 0.001)
