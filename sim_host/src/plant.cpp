@@ -69,16 +69,18 @@ Vec6 Plant::restoring(const Vec6& eta) const {
   return g;
 }
 
-Vec12 Plant::derivative(const Vec12& x, const Vec6& tau) const {
-  Vec6 eta = x.head<6>();
-  Vec6 nu = x.tail<6>();
+void Plant::split(const Vec12& x, Vec6& eta, Vec6& nu) const {
+  eta = x.head<6>();
+  nu = x.tail<6>();
   if (hold_yaw_) {
     eta(5) = 0.0;
     nu(5) = 0.0;
   }
-  const Vec6 nu_dot = mass_inv_ * (tau - coriolis(nu) * nu - damping_ * nu - restoring(eta));
+}
+
+Vec12 Plant::assemble(const Eigen::Matrix3d& R, const Vec6& eta, const Vec6& nu, const Vec6& nu_dot) const {
   Vec12 dx;
-  dx.head<3>() = rotation_body_to_earth(eta(3), eta(4), eta(5)) * nu.head<3>();
+  dx.head<3>() = R * nu.head<3>();
   dx.segment<3>(3) = euler_rate_matrix(eta(3), eta(4)) * nu.tail<3>();
   dx.tail<6>() = nu_dot;
   if (hold_yaw_) {
@@ -88,14 +90,17 @@ Vec12 Plant::derivative(const Vec12& x, const Vec6& tau) const {
   return dx;
 }
 
+Vec12 Plant::derivative(const Vec12& x, const Vec6& tau) const {
+  Vec6 eta, nu;
+  split(x, eta, nu);
+  const Vec6 nu_dot = mass_inv_ * (tau - coriolis(nu) * nu - damping_ * nu - restoring(eta));
+  return assemble(rotation_body_to_earth(eta(3), eta(4), eta(5)), eta, nu, nu_dot);
+}
+
 Vec12 Plant::derivative(const Vec12& x, const Vec6& tau, const WaterMotion& water) const {
   if (water.still()) return derivative(x, tau);  // bit for bit the still-water runs
-  Vec6 eta = x.head<6>();
-  Vec6 nu = x.tail<6>();
-  if (hold_yaw_) {
-    eta(5) = 0.0;
-    nu(5) = 0.0;
-  }
+  Vec6 eta, nu;
+  split(x, eta, nu);
   const Eigen::Matrix3d R = rotation_body_to_earth(eta(3), eta(4), eta(5));
   const Eigen::Vector3d omega = nu.tail<3>();
   const Eigen::Vector3d vc_body = R.transpose() * water.velocity;
@@ -109,15 +114,7 @@ Vec12 Plant::derivative(const Vec12& x, const Vec6& tau, const WaterMotion& wate
   // (M_RB + M_A) ν̇ = τ − C_RB(ν)ν − C_A(ν_r)ν_r − D ν_r − g(η) + M_A ν̇_c
   const Vec6 nu_dot = mass_inv_ * (tau - coriolis_rigid(nu) * nu - coriolis_added(nu_r) * nu_r - damping_ * nu_r -
                                    restoring(eta) + added_mass.cwiseProduct(nu_c_dot));
-  Vec12 dx;
-  dx.head<3>() = R * nu.head<3>();
-  dx.segment<3>(3) = euler_rate_matrix(eta(3), eta(4)) * nu.tail<3>();
-  dx.tail<6>() = nu_dot;
-  if (hold_yaw_) {
-    dx(5) = 0.0;
-    dx(11) = 0.0;
-  }
-  return dx;
+  return assemble(R, eta, nu, nu_dot);
 }
 
 Vec6 wrench_to_tau(const Wrench<double>& U) {

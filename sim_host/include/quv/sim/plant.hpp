@@ -45,6 +45,9 @@ class Plant {
   const VehicleParams<double>& params() const { return p_; }
 
  private:
+  // x's η and ν, with ψ = r = 0 when yaw is held; and ẋ from them and ν̇ (R: body to earth).
+  void split(const Vec12& x, Vec6& eta, Vec6& nu) const;
+  Vec12 assemble(const Eigen::Matrix3d& R, const Vec6& eta, const Vec6& nu, const Vec6& nu_dot) const;
   VehicleParams<double> p_;
   bool hold_yaw_;
   Mat6 mass_, mass_inv_, damping_;
