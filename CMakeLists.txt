@@ -24,6 +24,19 @@ if(CMAKE_CROSSCOMPILING)
   return()
 endif()
 
+# The fuzz build (preset fuzz): the libFuzzer targets and only the libraries they link.
+option(QUV_FUZZ "Build only the libFuzzer targets of tests/fuzz (preset fuzz)" OFF)
+if(QUV_FUZZ)
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_subdirectory(control EXCLUDE_FROM_ALL)
+  add_subdirectory(hal EXCLUDE_FROM_ALL)
+  add_subdirectory(firmware EXCLUDE_FROM_ALL)
+  add_subdirectory(sim_host EXCLUDE_FROM_ALL)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 option(QUV_BUILD_TESTS "Build the test suite" ON)
 option(QUV_BUILD_BENCH "Build quv-bench (Google Benchmark)" ON)
 
