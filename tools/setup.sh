@@ -15,6 +15,9 @@ packages=(
   # (the flash target: an ST-Link with openocd or st-flash, or USB DFU)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   openocd stlink-tools dfu-util
+  # The fuzz preset (tools/fuzz.sh): clang, libFuzzer (libclang_rt.fuzzer is in libclang-rt-14-dev)
+  # and llvm-symbolizer for the sanitizers' stack traces (in llvm-14)
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 missing=()
