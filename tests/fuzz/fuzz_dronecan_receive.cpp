@@ -18,6 +18,7 @@
 
 #include "fuzz_bytes.hpp"
 #include "fuzz_check.hpp"
+#include "fuzz_frames.hpp"
 #include "quv/dronecan/can_id.hpp"
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
@@ -39,6 +40,7 @@ namespace {
 
 using namespace quv::dronecan;
 using quv::fuzz::FuzzBytes;
+using quv::fuzz::raw_frame;
 using quv::hal::CanFrame;
 
 constexpr std::uint8_t kLocalNode = 10;
@@ -121,20 +123,6 @@ struct Rig {
   Checked<kLargeMaxPayloadBytes> tool;
   std::uint64_t t_us = 0;
 };
-
-CanFrame raw_frame(FuzzBytes& in) {
-  CanFrame f;
-  f.id = in.u32() & CanFrame::kExtendedIdMask;
-  const std::uint8_t flags = in.u8();
-  f.len = static_cast<std::uint8_t>(in.u8() % 9);
-  f.extended = (flags & 1u) == 0;
-  f.rtr = (flags & 0x0Eu) == 0x02u;
-  f.error = (flags & 0x0Eu) == 0x04u;
-  f.fd = (flags & 0x0Eu) == 0x06u;
-  if (f.fd || (flags & 0x0Eu) == 0x08u) f.len = static_cast<std::uint8_t>(in.u8() % 65);  // or a driver's bad length
-  in.bytes(f.data, f.len <= 8 ? 8 : f.len);
-  return f;
-}
 
 void feed_both(Rig& rig, const CanFrame& f) {
   rig.fc.feed(f, rig.t_us);

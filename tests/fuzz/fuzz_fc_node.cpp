@@ -17,6 +17,7 @@
 
 #include "fuzz_bytes.hpp"
 #include "fuzz_check.hpp"
+#include "fuzz_frames.hpp"
 #include "quv/dronecan/can_id.hpp"
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
@@ -38,6 +39,7 @@ namespace {
 using namespace quv;
 using namespace quv::dronecan;
 using quv::fuzz::FuzzBytes;
+using quv::fuzz::raw_frame;
 using quv::hal::CanFrame;
 
 // The FC's side of the bus: what arrives is queued (at most a controller's FIFO and a driver's
@@ -129,20 +131,6 @@ template <class T> void send_message(Rig& rig, FuzzBytes& in, const T& msg, int 
                                  kMaxFramesPerTransfer);
   tid = static_cast<std::uint8_t>((tid + 1u) & 31u);
   if (r.ok()) arrive_all(rig, frames, r.frame_count);
-}
-
-CanFrame raw_frame(FuzzBytes& in) {
-  CanFrame f;
-  f.id = in.u32() & CanFrame::kExtendedIdMask;
-  const std::uint8_t flags = in.u8();
-  f.len = static_cast<std::uint8_t>(in.u8() % 9);
-  f.extended = (flags & 1u) == 0;
-  f.rtr = (flags & 0x0Eu) == 0x02u;
-  f.error = (flags & 0x0Eu) == 0x04u;
-  f.fd = (flags & 0x0Eu) == 0x06u;
-  if (f.fd || (flags & 0x0Eu) == 0x08u) f.len = static_cast<std::uint8_t>(in.u8() % 65);
-  in.bytes(f.data, f.len <= 8 ? 8 : f.len);
-  return f;
 }
 
 std::uint64_t stamp(Rig& rig, FuzzBytes& in) {
