@@ -12,6 +12,8 @@
 // one per control period and none outside one.
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <vector>
 
@@ -79,6 +81,21 @@ struct Rig {
   std::uint8_t tids[8][128] = {};  // per message kind and source
 };
 
+// How far the corpus gets: with QUV_FUZZ_MODES set, the RawCommands sent per flight mode are
+// printed at exit (`QUV_FUZZ_MODES=1 build/fuzz/bin/fuzz_fc_node -runs=0 CORPUS`).
+struct ModeTally {
+  std::uint64_t per_mode[8] = {};
+  std::uint64_t live = 0;  // not all four zero
+  ~ModeTally() {
+    if (!std::getenv("QUV_FUZZ_MODES")) return;
+    std::fprintf(stderr, "RawCommands by mode:");
+    for (int m = 0; m <= 6; ++m)
+      std::fprintf(stderr, " %s %llu", fw::flight_mode_name(fw::FlightMode(m)),
+                   static_cast<unsigned long long>(per_mode[m]));
+    std::fprintf(stderr, "; not all zero %llu\n", static_cast<unsigned long long>(live));
+  }
+} g_tally;
+
 bool armed(fw::FlightMode m) {
   return m == fw::FlightMode::Hold || m == fw::FlightMode::TrackSetpoint || m == fw::FlightMode::TrackBuiltin;
 }
@@ -100,6 +117,8 @@ void check_sent(Rig& rig, int periods, const char* what) {
     QUV_FUZZ_CHECK(cmd.count == 4, "a RawCommand of %u values", cmd.count);
     const fw::StepOutput& out = rig.fc.controller().last_output();
     const fw::FlightMode mode = rig.fc.controller().mode();
+    ++g_tally.per_mode[static_cast<int>(mode) & 7];
+    if (cmd.cmd[0] || cmd.cmd[1] || cmd.cmd[2] || cmd.cmd[3]) ++g_tally.live;
     for (int i = 0; i < 4; ++i) {
       QUV_FUZZ_CHECK(cmd.cmd[i] >= -8191 && cmd.cmd[i] <= 8191, "RawCommand[%d] = %d", i, cmd.cmd[i]);
       QUV_FUZZ_CHECK(armed(mode) || cmd.cmd[i] == 0, "RawCommand[%d] = %d in mode %s", i, cmd.cmd[i],
