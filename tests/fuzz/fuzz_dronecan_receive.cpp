@@ -9,7 +9,8 @@
 //    registration allows, and a service transfer was addressed to the receiver's node;
 //  * a transfer completed by one frame carries exactly that frame's bytes before the tail;
 //  * an undamaged built transfer that completes carries exactly what was sent (type, kind,
-//    source, transfer ID, priority, payload);
+//    source, transfer ID, priority, payload), and a multi-frame one with a payload bit flipped
+//    or a wrong signature is never delivered (the transfer CRC);
 //  * the stats count every frame once: frames, frames accepted, transfers completed and each
 //    rejection reason equal what on_frame() returned.
 #include <cstddef>
@@ -20,6 +21,7 @@
 #include "fuzz_check.hpp"
 #include "fuzz_frames.hpp"
 #include "quv/dronecan/can_id.hpp"
+#include "quv/dronecan/crc.hpp"
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/log_message.hpp"
@@ -172,15 +174,27 @@ void built_transfer(Rig& rig, FuzzBytes& in) {
     const CanFrame x = frames[at];
     frames[at] = frames[at + 1];
     frames[at + 1] = x;
-  } else if (damage == 4) {
-    const std::uint8_t bit = in.u8();
-    frames[at].data[(bit >> 3) % frames[at].len] ^= static_cast<std::uint8_t>(1u << (bit & 7u));
   }
-  const bool undamaged = damage == 0 && tx.signature == type.signature;
+  bool payload_bit_flipped = false;
+  if (damage == 4) {
+    const std::uint8_t bit = in.u8();
+    const std::size_t byte = (bit >> 3) % frames[at].len;
+    frames[at].data[byte] ^= static_cast<std::uint8_t>(1u << (bit & 7u));
+    payload_bit_flipped = byte + 1u < frames[at].len;  // not the tail byte
+  }
+  const bool wrong_seed = transfer_crc_seed(tx.signature) != transfer_crc_seed(type.signature);
+  const bool undamaged = damage == 0 && !wrong_seed;
+  // The transfer CRC catches every single-bit error and a wrong signature: such a multi-frame
+  // transfer must never be delivered (a single frame has no CRC).
+  const bool must_fail = r.frame_count > 1 && ((damage == 4 && payload_bit_flipped) || (damage == 0 && wrong_seed));
   for (std::size_t i = 0; i < n; ++i) {
     const bool last = i + 1 == n;
-    if (rig.fc.feed(frames[i], rig.t_us) && undamaged && last) expect_sent(rig.fc, tx);
-    if (rig.tool.feed(frames[i], rig.t_us) && undamaged && last) expect_sent(rig.tool, tx);
+    const bool fc_done = rig.fc.feed(frames[i], rig.t_us) && last;
+    const bool tool_done = rig.tool.feed(frames[i], rig.t_us) && last;
+    if (undamaged && fc_done) expect_sent(rig.fc, tx);
+    if (undamaged && tool_done) expect_sent(rig.tool, tx);
+    QUV_FUZZ_CHECK(!(must_fail && (fc_done || tool_done)), "a transfer of %zu frames with %s was delivered",
+                   r.frame_count, wrong_seed ? "a wrong signature" : "a flipped bit");
     rig.t_us += in.u8();  // frames of one transfer arrive close together
   }
 }
