@@ -30,10 +30,13 @@
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
 #include "quv/dronecan/services/get_node_info.hpp"
+#include "quv/dronecan/services/param_execute_opcode.hpp"
+#include "quv/dronecan/services/param_get_set.hpp"
 #include "quv/dronecan/services/restart_node.hpp"
 #include "quv/dronecan/services/service_helpers.hpp"
 #include "quv/fw/fc_config.hpp"
 #include "quv/fw/fc_node.hpp"
+#include "quv/fw/fc_params.hpp"
 #include "quv/hal/can_port.hpp"
 
 namespace {
@@ -221,14 +224,39 @@ void service_request(Rig& rig, FuzzBytes& in) {
   const std::uint8_t client = static_cast<std::uint8_t>(1 + in.u8() % 127);
   const std::uint8_t server = in.u8() < 0xF0u ? rig.cfg.nodes.flight_controller : static_cast<std::uint8_t>(1 + in.u8() % 127);
   const std::uint8_t prio = in.u8() & 31u, tid = in.u8() & 31u;
-  CanFrame frames[4];
+  CanFrame frames[kMaxFramesPerTransfer];
   TxResult r;
-  if (in.flag()) {
-    r = make_service_frames(GetNodeInfoRequest{}, prio, client, server, tid, frames, 4);
-  } else {
+  const std::uint8_t kind = in.u8() & 3u;
+  if (kind == 0) {
+    r = make_service_frames(GetNodeInfoRequest{}, prio, client, server, tid, frames, kMaxFramesPerTransfer);
+  } else if (kind == 1) {
     RestartNodeRequest q;
     if (in.flag()) q.magic_number = in.u64();
-    r = make_service_frames(q, prio, client, server, tid, frames, 4);
+    r = make_service_frames(q, prio, client, server, tid, frames, kMaxFramesPerTransfer);
+  } else if (kind == 2) {
+    // A parameter read, listed or set by a tool: any of the table's names (or an index), any value
+    // of any type; a set the flight controller takes changes the flight that follows.
+    ParamGetSetRequest q;
+    q.index = in.u16() & 0x1FFFu;
+    if (in.flag()) {
+      const quv::fw::FcParam* p = quv::fw::fc_param_at(in.u8() % quv::fw::fc_param_count());
+      q.name_len = 0;
+      while (p->name[q.name_len] != '\0') {
+        q.name[q.name_len] = p->name[q.name_len];
+        ++q.name_len;
+      }
+    }
+    switch (in.u8() & 3u) {
+      case 0: break;  // a read
+      case 1: q.value.tag = ParamValue::Tag::kReal; q.value.real_value = in.flag() ? in.raw_float() : in.value(1.0f); break;
+      case 2: q.value.tag = ParamValue::Tag::kInteger; q.value.integer_value = in.flag() ? std::int64_t(in.u64()) : in.u8(); break;
+      default: q.value.tag = ParamValue::Tag::kBoolean; q.value.boolean_value = in.u8(); break;
+    }
+    r = make_service_frames(q, prio, client, server, tid, frames, kMaxFramesPerTransfer);
+  } else {
+    ParamExecuteOpcodeRequest q;
+    q.opcode = in.u8() & 3u;
+    r = make_service_frames(q, prio, client, server, tid, frames, kMaxFramesPerTransfer);
   }
   if (r.ok()) arrive_all(rig, frames, r.frame_count);
 }
