@@ -12,11 +12,15 @@ add_library(quv_sim STATIC
   src/paper_report.cpp
   src/thrusters.cpp
   src/actuated_plant.cpp
+  src/model_draw.cpp
+  src/campaign.cpp
+  src/campaign_json.cpp
+  src/campaign_summary.cpp
 )
 target_include_directories(quv_sim PUBLIC include)
 target_link_libraries(quv_sim PUBLIC quv_control quv_hal_faults Eigen3::Eigen nlohmann_json::nlohmann_json)
 
-add_executable(quv-sim app/quv_sim_main.cpp app/plots.cpp)
+add_executable(quv-sim app/quv_sim_main.cpp app/campaign_command.cpp app/plots.cpp)
 target_link_libraries(quv-sim PRIVATE quv_sim quv_cli_support)
 target_compile_definitions(quv-sim PRIVATE QUV_PLOT_DIR="${PROJECT_SOURCE_DIR}/tools/plot")
 

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <string>
 
+#include "campaign_command.hpp"
 #include "plots.hpp"
 #include "quv/cli/cli_support.hpp"
 #include "quv/sim/metrics.hpp"
@@ -181,6 +182,10 @@ int run(int argc, char** argv) {
 
   auto* par_cmd = app.add_subcommand("params", "print the default parameter file");
 
+  CampaignOptions campaign_opt;
+  MergeOptions merge_opt;
+  add_campaign_commands(app, campaign_opt, merge_opt);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -192,6 +197,9 @@ int run(int argc, char** argv) {
     std::cout << params_to_json(SimParams{}).dump(2) << "\n";
     return 0;
   }
+
+  if (*campaign_opt.cmd) return run_campaign_command(campaign_opt);
+  if (*merge_opt.cmd) return run_merge_command(merge_opt);
 
   if (*run_cmd) {
     RunConfig cfg;

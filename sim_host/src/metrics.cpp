@@ -32,7 +32,7 @@ double settling_time(const RunResult& run, const DepthStep& step, double window_
 }
 }  // namespace
 
-RunSummary summarize(ScenarioKind scenario, const RunResult& run) {
+RunSummary summarize(ScenarioKind scenario, const RunResult& run, double steady_from_s) {
   RunSummary sum{};
   sum.rejected_steps = run.rejected_steps;
   for (auto& r : sum.error_band_after_100s) r = empty_range();
@@ -46,14 +46,14 @@ RunSummary summarize(ScenarioKind scenario, const RunResult& run) {
   double eta_inside_from = kNaN;
   for (const Sample& s : run.samples) {
     const double e[3] = {s.nav.xi - s.ref.pos[0], s.nav.eta - s.ref.pos[1], s.nav.zeta - s.ref.pos[2]};
-    if (s.t_s >= kSteadyFrom_s) {
+    if (s.t_s >= steady_from_s) {
       for (int i = 0; i < 3; ++i) {
         widen(sum.error_band_after_100s[i], e[i]);
         sq[i] += e[i] * e[i];
       }
       ++n_steady;
     }
-    if (prev && s.t_s >= kSteadyFrom_s) {
+    if (prev && s.t_s >= steady_from_s) {
       dU[0] += std::fabs(s.U.U1 - prev->U.U1);
       dU[1] += std::fabs(s.U.U2 - prev->U.U2);
       dU[2] += std::fabs(s.U.U3 - prev->U.U3);

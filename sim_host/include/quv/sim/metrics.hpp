@@ -27,6 +27,8 @@ inline constexpr double kSteadyFrom_s = 100.0;    // "after the QUV runs stably 
 inline constexpr double kConvergedBand_m = 0.1;   // η error counts as converged inside ±0.1 m
 inline constexpr double kSettlingFraction = 0.02;  // 2 % of the step size
 
-RunSummary summarize(ScenarioKind scenario, const RunResult& run);
+/// The "after 100 s" figures are taken from steady_from_s on (100 s unless asked otherwise: the
+/// campaign's tests fly shorter runs).
+RunSummary summarize(ScenarioKind scenario, const RunResult& run, double steady_from_s = kSteadyFrom_s);
 
 }  // namespace quv::sim
