@@ -176,12 +176,12 @@ int run_campaign_command(const CampaignOptions& c) {
   if (!c.shard.empty())
     if (std::string err = parse_shard(c.shard, shard_k, shard_n); !err.empty()) return fail(kExitBadInput, err);
   s.duration_s = c.duration_s;
-  if (!std::isfinite(c.steady_from_s) || c.steady_from_s < 0 || !(c.steady_from_s < c.duration_s))
-    return fail(kExitBadInput, "--steady-from must be a time >= 0 before the end of the run (--duration)");
   s.steady_from_s = c.steady_from_s;
   if (!std::isfinite(c.lost_above_m) || c.lost_above_m <= 0) return fail(kExitBadInput, "--lost-above must be a positive number of metres");
   s.lost_above_m = c.lost_above_m;
   if (std::string err = validate(run_config(s, ControllerKind::Nitsmc)); !err.empty()) return fail(kExitBadInput, err);
+  if (!std::isfinite(c.steady_from_s) || c.steady_from_s < 0 || !(c.steady_from_s < c.duration_s))
+    return fail(kExitBadInput, "--steady-from must be a time >= 0 before the end of the run (--duration)");
   SimParams base;
   if (!c.params_file.empty())
     if (std::string err = load_params_file(c.params_file, base); !err.empty()) return fail(kExitBadInput, err);

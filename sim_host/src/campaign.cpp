@@ -12,8 +12,10 @@ namespace quv::sim {
 
 uint64_t run_seed(uint64_t campaign_seed, int index) {
   // One splitmix64 output of a state that differs per run: neighbouring runs get unrelated seeds.
+  // 53 bits, so that the seed is exact in any JSON reader and in a parameter file's
+  // navigation.seed (a run can be flown again alone with quv-sim run --params).
   hal::SeededRandom r(campaign_seed ^ (0xD1B54A32D192ED03ull * (static_cast<uint64_t>(index) + 1)));
-  return r.next();
+  return r.next() >> 11;
 }
 
 RunConditions draw_conditions(const CampaignSettings& s, int index) {

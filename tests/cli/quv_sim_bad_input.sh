@@ -84,6 +84,29 @@ expect_error "--x0 needs 10" replay --inputs "$work/ok.csv" --x0 0,0,0
 expect_error "--x0 element 2" replay --inputs "$work/ok.csv" --x0 0,x,0,0,0,0,0,0,0,0
 expect_error "cannot open input file" replay --inputs "$work/none.csv" --x0 0,0,0,0,0,0,0,0,0,0
 
+# quv-sim campaign and campaign-merge
+expect_error "--runs must be from 1" campaign --runs 0 --no-plots
+expect_error "--runs must be from 1" campaign --runs -3 --no-plots
+expect_error "--shard 3/2: K must be between 1 and N" campaign --shard 3/2 --no-plots
+expect_error "--shard 0/2: K must be between 1 and N" campaign --shard 0/2 --no-plots
+expect_error "--shard must be K/N" campaign --shard x --no-plots
+expect_error "--shard must be K/N" campaign --shard 1/ --no-plots
+expect_error "--shard must be K/N" campaign --shard 1/2/3 --no-plots
+expect_error "--jobs must be a whole number" campaign --jobs 0 --no-plots
+expect_error "--jobs must be a whole number" campaign --jobs two --no-plots
+expect_error "--seed must be a whole number" campaign --seed -1 --no-plots
+expect_error "unknown scenario 'spiral'" campaign --scenario spiral --no-plots
+expect_error "unknown actuators 'magic'" campaign --actuators magic --no-plots
+expect_error "--steady-from must be" campaign --duration 50 --no-plots
+expect_error "duration must be a positive number" campaign --duration nan --steady-from 0 --no-plots
+expect_error "plant.m must be positive" campaign --params "$work/negative.json" --no-plots
+expect_error "no such file or folder" campaign-merge "$work/nowhere" --no-plots
+expect_error "no campaign-part-" campaign-merge "$work" --no-plots
+"$sim" campaign --runs 3 --duration 20 --steady-from 5 --shard 1/2 --out "$work/parts" >/dev/null 2>&1
+expect_error "the campaign has 2 shards and 1 parts were given" campaign-merge "$work/parts" --no-plots
+expect_error "is not JSON" campaign-merge "$work/malformed.json" --no-plots
+expect_error "not a campaign part" campaign-merge "$work/array.json" --no-plots
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures bad-input case(s) failed"
   exit 1

@@ -48,7 +48,7 @@ struct RunConditions {
   double delay_s;
 };
 
-/// Run i's seed: a function of (seed, i) only.
+/// Run i's seed: a function of (seed, i) only, below 2^53.
 uint64_t run_seed(uint64_t campaign_seed, int index);
 RunConditions draw_conditions(const CampaignSettings& s, int index);
 /// `base` (the plant, the controller, its gains) with run c's conditions on it.
