@@ -9,9 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "quv/sim/metrics.hpp"
+#include "quv/sim/model_draw.hpp"
 #include "quv/sim/simulation.hpp"
 
 namespace quv::sim {
@@ -55,15 +55,10 @@ TEST(RobustDefaults, RollDampingOverEstimatedByTwentyAndThirtyPercent) {
 TEST(RobustDefaults, NoRunLostWithEveryModelParameterWithinTwentyPercent) {
   int runs = 0;
   for (unsigned seed = 0; seed < 10; ++seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> factor(0.8, 1.2), weight(0.98, 1.02);
+    // The campaign's draw (quv-sim campaign), so that a seed is the same model on every platform.
+    hal::SeededRandom rng(seed);
     SimParams p;
-    VehicleParams<double>& m = p.controller.model;
-    double* const fields[] = {&m.m,      &m.z_B,    &m.I_x,    &m.I_y,    &m.I_z, &m.X_udot, &m.Y_vdot,
-                              &m.Z_wdot, &m.K_pdot, &m.M_qdot, &m.N_rdot, &m.X_u, &m.Y_v,    &m.Z_w,
-                              &m.K_p,    &m.M_q,    &m.N_r};
-    for (double* f : fields) *f *= factor(rng);
-    m.W = m.B * weight(rng) * (paper_vehicle().W / paper_vehicle().B);
+    p.controller.model = apply_model_mismatch(p.controller.model, draw_model_mismatch(rng, 0.20, 0.02));
     for (ControllerKind c : kControllers) {
       for (ScenarioKind curve : kCurves) {
         EXPECT_LT(worst_error(curve, c, p), kLostAbove_m) << controller_name(c) << " seed " << seed;
