@@ -142,6 +142,8 @@ void add_campaign_commands(CLI::App& app, CampaignOptions& c, MergeOptions& m) {
       ->capture_default_str();
   c.cmd->add_option("--lost-above", c.lost_above_m, "a run is lost beyond this max |error| on an axis, m")
       ->capture_default_str();
+  c.cmd->add_option("--current-max", c.current_max_m_s, "the current's mean speed is drawn in [0, this], m/s")
+      ->capture_default_str();
   c.cmd->add_option("--seed", c.seed_text, "campaign seed; run i's conditions depend on (seed, i) only")
       ->capture_default_str();
   c.cmd->add_option("--jobs", c.jobs_text, "threads (default: every core)");
@@ -179,6 +181,10 @@ int run_campaign_command(const CampaignOptions& c) {
   s.steady_from_s = c.steady_from_s;
   if (!std::isfinite(c.lost_above_m) || c.lost_above_m <= 0) return fail(kExitBadInput, "--lost-above must be a positive number of metres");
   s.lost_above_m = c.lost_above_m;
+  // The plant takes currents up to 5 m/s per axis (docs/parameters.md); the sea beyond 2 m/s is rare.
+  if (!(c.current_max_m_s >= 0 && c.current_max_m_s <= 5))
+    return fail(kExitBadInput, "--current-max must be a speed from 0 to 5 m/s");
+  s.current_max_m_s = c.current_max_m_s;
   if (std::string err = validate(run_config(s, ControllerKind::Nitsmc)); !err.empty()) return fail(kExitBadInput, err);
   if (!std::isfinite(c.steady_from_s) || c.steady_from_s < 0 || !(c.steady_from_s < c.duration_s))
     return fail(kExitBadInput, "--steady-from must be a time >= 0 before the end of the run (--duration)");

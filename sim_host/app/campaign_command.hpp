@@ -14,6 +14,7 @@ struct CampaignOptions {
   double duration_s = 800.0;
   double steady_from_s = 100.0;
   double lost_above_m = 20.0;
+  double current_max_m_s = 0.3;
   std::string seed_text = "1";
   std::string jobs_text;  // default: every core
   std::string shard;      // K/N

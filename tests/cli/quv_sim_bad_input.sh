@@ -96,6 +96,8 @@ expect_error "--jobs must be a whole number" campaign --jobs 0 --no-plots
 expect_error "--jobs must be a whole number" campaign --jobs two --no-plots
 expect_error "--seed must be a whole number" campaign --seed -1 --no-plots
 expect_error "unknown scenario 'spiral'" campaign --scenario spiral --no-plots
+expect_error "--current-max must be a speed" campaign --current-max 9 --no-plots
+expect_error "--current-max must be a speed" campaign --current-max nan --no-plots
 expect_error "unknown actuators 'magic'" campaign --actuators magic --no-plots
 expect_error "--steady-from must be" campaign --duration 50 --no-plots
 expect_error "duration must be a positive number" campaign --duration nan --steady-from 0 --no-plots
