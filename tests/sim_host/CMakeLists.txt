@@ -11,6 +11,7 @@ quv_test(test_thrusters unit test_thrusters.cpp)
 
 # The public functions of sim_host one by one, each against values worked out in the test.
 quv_test(test_metrics unit test_metrics.cpp)
+quv_test(test_campaign_summary unit test_campaign_summary.cpp)
 quv_test(test_csv_columns unit test_csv_columns.cpp)
 quv_test(test_replay unit test_replay.cpp)
 quv_test(test_run_output unit test_run_output.cpp)

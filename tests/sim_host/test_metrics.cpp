@@ -54,6 +54,15 @@ const std::vector<Row> kRows = {
     {200.0, 0.05, 0.02, 0.0, 0.0, 0.0, 19, 3.5, -1.5},
 };
 
+TEST(Summarize, TheSteadyPartCanStartElsewhere) {
+  // From 50 s (the campaign's --steady-from): xi {0.4, 0.2, -0.1, 0.05}; |dU1| into each of the
+  // four samples from 50 s on: 40, 50, 2, 3.
+  const RunSummary s = summarize(ScenarioKind::Helix, make_run(kRows), 50.0);
+  EXPECT_NEAR(s.error_band_after_100s[0].min, -0.1, kTol);
+  EXPECT_NEAR(s.error_band_after_100s[0].max, 0.4, kTol);
+  EXPECT_NEAR(s.mean_abs_dU_after_100s[0], (40.0 + 50.0 + 2.0 + 3.0) / 4.0, kTol);
+}
+
 TEST(Summarize, ErrorBandsAfter100sAreActualMinusDesired) {
   const RunSummary s = summarize(ScenarioKind::Helix, make_run(kRows));
   // t >= 100: xi {0.2, -0.1, 0.05}, eta {0.05, -0.08, 0.02}, zeta {-0.02, 0.04, 0}.

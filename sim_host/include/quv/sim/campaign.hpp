@@ -51,7 +51,9 @@ struct RunConditions {
 /// Run i's seed: a function of (seed, i) only, below 2^53.
 uint64_t run_seed(uint64_t campaign_seed, int index);
 RunConditions draw_conditions(const CampaignSettings& s, int index);
-/// `base` (the plant, the controller, its gains) with run c's conditions on it.
+/// `base` (the plant, the controller, its gains) with run c's conditions on it: they replace the
+/// controller's model, the current's mean and the navigation's noise, bias, delay and seed; the
+/// rest of `base` (a varying current, outliers, the bias's time constant) stays as --params gave it.
 SimParams apply_conditions(const SimParams& base, const RunConditions& c);
 RunConfig run_config(const CampaignSettings& s, ControllerKind k);
 
