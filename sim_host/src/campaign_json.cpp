@@ -78,6 +78,49 @@ std::string part_file_name(int shard_k, int shard_n) {
   return "campaign-part-" + std::to_string(shard_k) + "-of-" + std::to_string(shard_n) + ".json";
 }
 
+namespace {
+// What summary.md and the plot read, checked before they read it: a part edited by hand or cut
+// short gives a line naming what is wrong, never a read of a key that is not there.
+bool numbers(const json& o, std::initializer_list<const char*> keys, bool null_allowed) {
+  if (!o.is_object()) return false;
+  for (const char* k : keys)
+    if (!o.contains(k) || !(o[k].is_number() || (null_allowed && o[k].is_null()))) return false;
+  return true;
+}
+
+std::string settings_problem(const json& s) {
+  if (!s.is_object() || !s.contains("scenario") || !s["scenario"].is_string() || !s.contains("actuators") ||
+      !s["actuators"].is_string() || !s.contains("runs") || !s["runs"].is_number_unsigned() ||
+      !numbers(s, {"seed", "duration_s", "dt_s", "control_hz", "steady_from_s", "lost_above_m"}, false) ||
+      !s.contains("ranges") || !s["ranges"].is_object())
+    return "the settings are not a campaign's";
+  for (const char* k : {"model_factor", "weight_factor", "current_speed_m_s", "nav_position_m", "nav_bias_m", "delay_s"}) {
+    const json& r = s["ranges"];
+    if (!r.contains(k) || !r[k].is_array() || r[k].size() != 2 || !r[k][0].is_number() || !r[k][1].is_number())
+      return std::string("the settings' range ") + k + " is not two numbers";
+  }
+  return "";
+}
+
+std::string run_problem(const json& r) {
+  if (!r.is_object() || !r.contains("index") || !r["index"].is_number_unsigned()) return "a run without an index";
+  const std::string which = "run " + r["index"].dump();
+  if (!r.contains("conditions") || !numbers(r["conditions"], {"current_speed_m_s", "delay_s"}, false))
+    return which + ": its conditions are incomplete";
+  for (ControllerKind k : kCampaignControllers) {
+    const char* name = controller_name(k);
+    const json* o = r.contains(name) ? &r[name] : nullptr;
+    if (!o || !o->is_object() || !o->contains("max_abs_error_after_steady_m") ||
+        !numbers((*o)["max_abs_error_after_steady_m"], {"xi", "eta", "zeta"}, true) || !o->contains("peak_abs_U") ||
+        !numbers((*o)["peak_abs_U"], {"U1", "U2", "U3"}, true) || !o->contains("mean_abs_dU_per_step_after_steady") ||
+        !numbers((*o)["mean_abs_dU_per_step_after_steady"], {"U1", "U2", "U3"}, true) || !o->contains("lost") ||
+        !(*o)["lost"].is_boolean() || !o->contains("rejected_steps") || !(*o)["rejected_steps"].is_number_unsigned())
+      return which + ": " + name + "'s results are incomplete";
+  }
+  return "";
+}
+}  // namespace
+
 std::string merge_parts(const std::vector<json>& parts, json& merged) {
   if (parts.empty()) return "no campaign parts to merge";
   const auto shaped = [](const json& p) {
@@ -86,8 +129,12 @@ std::string merge_parts(const std::vector<json>& parts, json& merged) {
            p["shard"]["k"].is_number_integer() && p["shard"]["n"].is_number_integer() &&
            p["settings"].contains("runs") && p["settings"]["runs"].is_number_integer();
   };
-  for (const json& p : parts)
+  for (const json& p : parts) {
     if (!shaped(p)) return "not a campaign part (settings, runs and shard expected)";
+    if (std::string why = settings_problem(p["settings"]); !why.empty()) return why;
+    for (const json& r : p["runs"])
+      if (std::string why = run_problem(r); !why.empty()) return why;
+  }
   const json& settings = parts[0]["settings"];
   const int n = parts[0]["shard"]["n"].get<int>();
   if (static_cast<int>(parts.size()) != n)

@@ -61,6 +61,19 @@ TEST(Campaign, MergeRefusesIncompleteOrMixedParts) {
   const nlohmann::json q2 = nlohmann::json::parse(campaign_text(other, 2, 2, 1));
   EXPECT_NE(merge_parts({p1, q2}, merged), "");  // two campaigns
   EXPECT_EQ(merge_parts({p1, p2}, merged), "");
+
+  // A part cut or edited by hand: refused with the reason, before anything reads what is missing.
+  nlohmann::json cut = p2;
+  cut["runs"][0].erase("bsc");
+  EXPECT_EQ(merge_parts({p1, cut}, merged), "run 1: bsc's results are incomplete");
+  cut = p2;
+  cut["runs"][0]["nitsmc"]["max_abs_error_after_steady_m"]["eta"] = "far";
+  EXPECT_EQ(merge_parts({p1, cut}, merged), "run 1: nitsmc's results are incomplete");
+  cut = p2;
+  cut["settings"]["ranges"].erase("delay_s");
+  nlohmann::json cut1 = p1;
+  cut1["settings"] = cut["settings"];
+  EXPECT_EQ(merge_parts({cut1, cut}, merged), "the settings' range delay_s is not two numbers");
 }
 
 TEST(Campaign, DrawnConditionsLieInTheirStatedRanges) {
