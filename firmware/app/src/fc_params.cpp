@@ -135,29 +135,23 @@ ParamValue read_fc_param(const FcParam& p, const FcConfig& cfg) {
   return v;
 }
 
-ParamNumericValue fc_param_min(const FcParam& p) {
+namespace {
+// A bound in the parameter's own type.
+ParamNumericValue bound(FcParamType type, float real, int64_t integer) {
   ParamNumericValue v;
-  if (p.type == FcParamType::kReal) {
+  if (type == FcParamType::kReal) {
     v.tag = ParamNumericValue::Tag::kReal;
-    v.real_value = p.real_min;
+    v.real_value = real;
   } else {
     v.tag = ParamNumericValue::Tag::kInteger;
-    v.integer_value = p.integer_min;
+    v.integer_value = integer;
   }
   return v;
 }
+}  // namespace
 
-ParamNumericValue fc_param_max(const FcParam& p) {
-  ParamNumericValue v;
-  if (p.type == FcParamType::kReal) {
-    v.tag = ParamNumericValue::Tag::kReal;
-    v.real_value = p.real_max;
-  } else {
-    v.tag = ParamNumericValue::Tag::kInteger;
-    v.integer_value = p.integer_max;
-  }
-  return v;
-}
+ParamNumericValue fc_param_min(const FcParam& p) { return bound(p.type, p.real_min, p.integer_min); }
+ParamNumericValue fc_param_max(const FcParam& p) { return bound(p.type, p.real_max, p.integer_max); }
 
 FcParamError write_fc_param(const FcParam& p, const ParamValue& v, FcConfig& cfg) {
   const FcParamSlot s = p.slot(cfg);
