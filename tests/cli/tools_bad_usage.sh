@@ -54,6 +54,18 @@ expect_usage_error "the local bus name 'a/b' has the character '/'" quv-fc --can
 expect_usage_error "local:" quv-plant --can local:
 expect_usage_error "slcan:" quv-cmd --can slcan: status
 expect_usage_error "local:.." quv-can-flood --can local:..
+# quv-fc's parameter file: read before the port opens; a bad one is bad usage, naming the file.
+pdir=$(mktemp -d)
+printf '{"controller.outer.k1": 1000}' >"$pdir/range.json"
+printf '{"controller.outer.k9": 1}' >"$pdir/name.json"
+printf '{"fc.nav_timeout_us": 0.5}' >"$pdir/type.json"
+printf '{"controller.outer.k1": ' >"$pdir/cut.json"
+expect_usage_error "range.json: controller.outer.k1 = 1000: out-of-range, expected [0.01, 100]" quv-fc --can vcan0 --params "$pdir/range.json"
+expect_usage_error "name.json: unknown parameter 'controller.outer.k9'" quv-fc --can vcan0 --params "$pdir/name.json"
+expect_usage_error "type.json: fc.nav_timeout_us = 0.5: expected a number in [1000, 10000000] (an integer)" quv-fc --can vcan0 --params "$pdir/type.json"
+expect_usage_error "cut.json: not JSON" quv-fc --can vcan0 --params "$pdir/cut.json"
+expect_usage_error "cannot read it (Is a directory)" quv-fc --can vcan0 --params "$pdir"
+rm -rf "$pdir"
 # quv-cmd's parameter commands: a name and a value are needed.
 expect_usage_error "NAME is required" quv-cmd --can vcan0 param get
 expect_usage_error "VALUE is required" quv-cmd --can vcan0 param set controller.outer.k1
