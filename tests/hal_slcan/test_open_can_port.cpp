@@ -24,6 +24,14 @@ SlcanOpenTiming quick(int attempts) {
   t.settle_ms = 20;
   return t;
 }
+// For an adapter that does answer: a wait no loaded machine runs out of (150 ms did, with the
+// fake adapter's thread not scheduled in time on 2 busy cores), and it costs nothing when the
+// answer comes.
+SlcanOpenTiming patient(int attempts) {
+  SlcanOpenTiming t = quick(attempts);
+  t.answer_timeout_ms = 3000;
+  return t;
+}
 
 std::vector<CanFrame> receive_n(HostCanPort& port, size_t n, int timeout_ms = 5000) {
   std::vector<CanFrame> out;
@@ -92,7 +100,7 @@ TEST(OpenCanPort, SlcanOverAUnixSocketCarriesFramesBothWays) {
   FakeAdapter adapter(FakeAdapter::Transport::kUnix, {0, false, 8});
   ASSERT_TRUE(adapter.listening());
   {
-    auto port = open_can_port(adapter.spec(), quick(3));
+    auto port = open_can_port(adapter.spec(), patient(3));
     ASSERT_TRUE(port->ok()) << port->error();
     EXPECT_EQ("slcan0", port->name());
     EXPECT_GE(port->native_handle(), 0);
@@ -114,7 +122,7 @@ TEST(OpenCanPort, SlcanOverAUnixSocketCarriesFramesBothWays) {
 TEST(OpenCanPort, SlcanOverTcpCarriesFramesBothWays) {
   FakeAdapter adapter(FakeAdapter::Transport::kTcp, {0, false, -1});
   ASSERT_TRUE(adapter.listening());
-  auto port = open_can_port(adapter.spec() + "@500000", quick(3));
+  auto port = open_can_port(adapter.spec() + "@500000", patient(3));
   ASSERT_TRUE(port->ok()) << port->error();
   expect_echoes(*port, 100);
   EXPECT_EQ(6, adapter.seen().bitrate_code);
