@@ -1,22 +1,18 @@
 #include "bus_link.hpp"
 
 #include <algorithm>
-#include <iterator>
 
 #include "quv/dronecan/services/get_node_info.hpp"
 #include "quv/dronecan/services/param_execute_opcode.hpp"
 #include "quv/dronecan/services/param_get_set.hpp"
 #include "quv/dronecan/services/restart_node.hpp"
+#include "quv/fw/flight_controller.hpp"
 
 namespace quv::cmd {
 
 using namespace quv::dronecan;
 
-const char* fc_mode_name(int m) {
-  static const char* const names[] = {"disarmed",     "hold",         "track-setpoint",   "track-builtin",
-                                      "failsafe-nav", "failsafe-esc", "failsafe-attitude"};
-  return m >= 0 && m < int(std::size(names)) ? names[m] : "?";
-}
+const char* fc_mode_name(int m) { return fw::flight_mode_name(static_cast<fw::FlightMode>(m)); }
 
 Link::Link(hal::HostCanPort& can, uint8_t node_id, uint8_t fc_node) : can_(can), node_(can, node_id), fc_node_(fc_node) {
   // Transfer IDs from the clock, one step per 65.5 ms: 32 steps span the 2 s in which the

@@ -110,7 +110,7 @@ class Link {
   uint64_t beats_ = 0;
 };
 
-/// The names quv-fc gives its FlightMode values (quv-cmd prints them).
+/// The name of the FlightMode in a NodeStatus's low three bits, as quv-fc names it ("?" for 7).
 const char* fc_mode_name(int mode);
 
 }  // namespace quv::cmd
