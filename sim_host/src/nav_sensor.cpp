@@ -43,6 +43,7 @@ NavSensor::NavSensor(const NavSensorParams& p, double sample_period_s)
       bias_random_(p.noise.seed ^ 0xB1A5B1A5B1A5B1A5ull) {}
 
 NavState<double> NavSensor::measure(const NavState<double>& truth) {
+  if (p_.perfect()) return truth;  // the paper's runs: no history to keep, every control step
   history_.push_back(truth);
   while (static_cast<int>(history_.size()) > delay_samples_ + 1) history_.pop_front();
   NavState<double> y = history_.front();

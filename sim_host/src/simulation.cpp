@@ -99,7 +99,7 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
       result.diverged_at_s = t;
       break;
     }
-    const NavState<double> measured = params.navigation.perfect() ? nav : sensor.measure(nav);
+    const NavState<double> measured = sensor.measure(nav);
     const TrajectoryPoint<double> ref = desired_trajectory(cfg.scenario, t);
     const ControlOutput<double> out =
         std::visit([&](auto& c) { return c.step(measured, ref, control_dt); }, controller);

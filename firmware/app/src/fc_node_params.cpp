@@ -39,10 +39,10 @@ bool FcNode::answer_param(const RxTransfer& request) {
     if (q.value.tag != ParamValue::Tag::kEmpty) {
       ++counters_.param_sets;
       // Written in place (a bad value leaves cfg_ as it was): no second FcConfig on the stack.
-      if (fc_.mode() != FlightMode::Disarmed || write_fc_param(*p, q.value, cfg_) != FcParamError::kNone)
+      if (!fc_.configurable() || write_fc_param(*p, q.value, cfg_) != FcParamError::kNone)
         ++counters_.param_sets_refused;
       else
-        fc_.reconfigure(cfg_);  // disarmed: taken
+        fc_.reconfigure(cfg_);  // configurable: taken
     }
     fill_response(*p, cfg_, r);
   }
@@ -56,7 +56,7 @@ bool FcNode::answer_param_opcode(const RxTransfer& request) {
   ++counters_.opcode_requests;
   ParamExecuteOpcodeResponse r;
   // Disarmed only: writing flash stalls the core for milliseconds, and nothing in flight needs it.
-  if (param_store_ != nullptr && fc_.mode() == FlightMode::Disarmed) {
+  if (param_store_ != nullptr && fc_.configurable()) {
     if (q.opcode == ParamExecuteOpcode::kOpcodeSave) r.ok = param_store_->save(cfg_);
     else if (q.opcode == ParamExecuteOpcode::kOpcodeErase) r.ok = param_store_->erase();
   }

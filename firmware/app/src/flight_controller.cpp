@@ -66,7 +66,7 @@ FlightController::FlightController(const FcConfig& cfg)
     : cfg_(cfg), law_(cfg.controller, cfg.gains), escs_(cfg.escs, cfg.thrusters), peers_(cfg.peer_offline_timeout_us) {}
 
 bool FlightController::reconfigure(const FcConfig& cfg) {
-  if (mode_ != FlightMode::Disarmed) return false;
+  if (!configurable()) return false;
   cfg_ = cfg;
   law_.configure(cfg.controller, cfg.gains);
   escs_.set_limits(cfg.escs);

@@ -107,6 +107,9 @@ class FlightController {
   /// an arm anyway, and arming starts the law afresh. What was heard so far (navigation, the ESCs'
   /// and the peers' reports, counters) is kept.
   [[gnu::cold]] bool reconfigure(const FcConfig& cfg);
+  /// Whether reconfigure() would take a configuration now (disarmed), and the parameter store may
+  /// be written: the one rule for both.
+  bool configurable() const { return mode_ == FlightMode::Disarmed; }
 
   /// One loop period at node time now_us: failsafe checks, then the law (when armed).
   StepOutput step(uint64_t now_us);
