@@ -9,6 +9,7 @@ add_library(quv_fw_app STATIC
   app/src/reference_source.cpp
   app/src/flight_controller.cpp
   app/src/fc_node.cpp
+  app/src/nav_stamp_extender.cpp
   app/src/fc_node_services.cpp
   app/src/fc_node_params.cpp
   app/src/fc_params.cpp

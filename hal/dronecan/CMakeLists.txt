@@ -14,6 +14,7 @@ add_library(quv_dronecan STATIC
   src/messages/quv_trajectory_command.cpp
   src/messages/quv_arm_command.cpp
   src/messages/quv_navigation_state.cpp
+  src/messages/quv_compact_navigation_state.cpp
   src/messages/log_message.cpp
   src/services/param_value.cpp
   src/services/get_node_info.cpp

@@ -13,6 +13,7 @@
 
 #include "fc_test_support.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 
 namespace quv::fwtest {
 namespace {
@@ -173,6 +174,44 @@ TEST(FcNodeNav, BadSamplesOverTheBusAreCountedAndLeaveNoTrace) {
   EXPECT_EQ(c.count(Rejection::kNavOutOfOrder), old);
   EXPECT_EQ(c.nav_accepted, 80u);
   EXPECT_EQ(p.rig.fc().last_nav_stamp_us(), 79 * kPeriodUs);
+}
+
+// The compact navigation message flies the same as the full one with the same values: the
+// FcNode gets CompactNavigationState, its twin the state expand() makes of it with the full stamp,
+// and the commands agree bit for bit, across a wrap of the 24-bit stamp (the clock starts 0.5 s
+// before it). A compact sample from another node, and one older than the last, are refused as the
+// full message's would be.
+TEST(FcNodeNav, CompactNavigationFliesLikeTheFullStateAcrossTheStampWrap) {
+  Pair p;
+  const uint64_t t0 = (uint64_t{1} << 24) - 500000;
+  const auto compact_at = [](uint64_t t, float k) {
+    dronecan::CompactNavigationState c;
+    EXPECT_TRUE(dronecan::compact_from(moving_nav(t, k), c));
+    return c;
+  };
+  const auto both = [&](uint64_t t, float k) {
+    const dronecan::CompactNavigationState c = compact_at(t, k);
+    p.rig.send(c, kNavNode);
+    p.rig.poll(t);
+    EXPECT_EQ(p.twin.on_nav(kNavNode, dronecan::expand(c, t), t), Rejection::kNone) << t;
+  };
+  both(t0, 0.0f);
+  p.arm(t0, ArmCommand::kModeArmedHold);
+  ASSERT_TRUE(p.tick_same(t0));
+  for (int k = 1; k < 120; ++k) {  // 1.2 s: the wrap comes at k = 50
+    const uint64_t t = t0 + k * kPeriodUs;
+    both(t, 0.05f * k);
+    if (k % 3 == 0) p.rig.send(compact_at(t, 3.0f), kStranger);
+    if (k % 3 == 1) p.rig.send(compact_at(t - 2 * kPeriodUs, 3.0f), kNavNode);  // older than the last
+    p.rig.poll(t);
+    ASSERT_TRUE(p.tick_same(t, false)) << k;
+    ASSERT_EQ(p.rig.fc().last_nav_stamp_us(), t) << "the full stamp, wrap or not";
+  }
+  const fw::FcCounters& c = p.rig.ctl().counters();
+  EXPECT_EQ(c.nav_accepted, 120u);
+  EXPECT_EQ(c.count(Rejection::kNavFromUnknownNode), 39u);
+  EXPECT_EQ(c.count(Rejection::kNavOutOfOrder), 40u);
+  EXPECT_FALSE(all_zero(p.rig.raw.back().raw));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -824,10 +863,10 @@ TEST_F(FcNodeMalformed, RepeatedTransferId) {
 TEST_F(FcNodeMalformed, UnknownDataType) {
   const RxSnapshot b = snap();
   // RPMCommand (1031), RawCommand from someone else (the FC sends it, does not take it), and a
-  // vendor type next to ours that the FC does not use (20654).
+  // vendor type next to ours that the FC does not use (20655).
   p.rig.send_frame(frame(dronecan::make_message_can_id(0, 1031, kCommander), {0, 0, 0, 0, 0, 0, 0, 0xC0}));
   p.rig.send_frame(frame(dronecan::make_message_can_id(4, 1030, kStranger), {0xFF, 0x7F, 0xFD, 0xFF, 0xF7, 0xFF, 0xDF, 0xC5}));
-  p.rig.send_frame(frame(dronecan::make_message_can_id(16, 20654, kNavNode), {1, 2, 0xC1}));
+  p.rig.send_frame(frame(dronecan::make_message_can_id(16, 20655, kNavNode), {1, 2, 0xC1}));
   p.rig.poll(t);
   expect_only(b, RxReject::kUnknownDataType, 3, 3);
   EXPECT_EQ(p.rig.fc().counters().unexpected_type, 0u);

@@ -10,6 +10,7 @@ quv_test(test_dronecan unit
   test_dronecan_transmit.cpp
   test_dronecan_receive.cpp
   test_dronecan_messages.cpp
+  test_dronecan_compact_nav.cpp
   test_dronecan_service_types.cpp
   test_dronecan_service_signatures.cpp
   test_dronecan_service_transport.cpp

@@ -11,6 +11,7 @@
 #include "quv/dronecan/crc.hpp"
 #include "quv/dronecan/dsdl_normalize.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
@@ -104,10 +105,14 @@ TEST(DroneCanOwnTypes, TrajectorySetpoint) { check_type<TrajectorySetpoint>("206
 TEST(DroneCanOwnTypes, TrajectoryCommand) { check_type<TrajectoryCommand>("20651.TrajectoryCommand.uavcan"); }
 TEST(DroneCanOwnTypes, ArmCommand) { check_type<ArmCommand>("20652.ArmCommand.uavcan"); }
 TEST(DroneCanOwnTypes, NavigationState) { check_type<NavigationState>("20653.NavigationState.uavcan"); }
+TEST(DroneCanOwnTypes, CompactNavigationState) {
+  check_type<CompactNavigationState>("20654.CompactNavigationState.uavcan");
+}
 
 TEST(DroneCanOwnTypes, EveryFileIsCoveredAndInTheVendorRange) {
   const std::set<std::string> covered = {"20650.TrajectorySetpoint.uavcan", "20651.TrajectoryCommand.uavcan",
-                                         "20652.ArmCommand.uavcan", "20653.NavigationState.uavcan"};
+                                         "20652.ArmCommand.uavcan", "20653.NavigationState.uavcan",
+                                         "20654.CompactNavigationState.uavcan"};
   std::set<std::string> found;
   std::set<std::uint16_t> ids;
   for (const auto& e : fs::directory_iterator(fs::path(QUV_DSDL_DIR) / "quv")) {

@@ -35,7 +35,7 @@ TEST(BxCanFilters, EverythingElseIsRejected) {
   Rig<> rig;
   ASSERT_EQ(InitResult::kOk, rig.can.init(fc_config()));
   // Other message types: our own ESC output, near neighbours of the wanted IDs (one bit apart).
-  for (uint16_t type : {1030, 1031, 1033, 1035, 340, 342, 20649, 20654, 20653 ^ 0x8000, 341 ^ 0x100}) {
+  for (uint16_t type : {1030, 1031, 1033, 1035, 340, 342, 20649, 20655, 20653 ^ 0x8000, 341 ^ 0x100}) {
     EXPECT_FALSE(accepted(rig, extended_frame(dronecan::make_message_can_id(16, type, 42)))) << type;
   }
   // Service frames, to other nodes and to ours (no service rule configured): never a message.

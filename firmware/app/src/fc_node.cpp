@@ -3,6 +3,7 @@
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/log_message.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/services/get_node_info.hpp"
 #include "quv/dronecan/services/param_execute_opcode.hpp"
@@ -31,6 +32,7 @@ FcNode::FcNode(hal::CanPort& port, const FcConfig& cfg)
       fc_(cfg),
       ticks_per_second_(cfg.loop_period_us == 0 || cfg.loop_period_us > 1000000 ? 1u : 1000000u / cfg.loop_period_us) {
   node_.subscribe<NavigationState>();
+  node_.subscribe<CompactNavigationState>();
   node_.subscribe<TrajectorySetpoint>();
   node_.subscribe<TrajectoryCommand>();
   node_.subscribe<ArmCommand>();
@@ -49,11 +51,17 @@ int FcNode::poll(uint64_t now_us) {
     const uint8_t src = t.source_node_id;
     bool decoded = false;
     switch (t.data_type_id) {
-      case NavigationState::kDataTypeId: {
-        NavigationState& m = rx_nav_;
-        if ((decoded = decode_transfer(t, m)) && fc_.on_nav(src, m, now_us) == Rejection::kNone) {
-          ++navs;
-          last_nav_stamp_us_ = m.timestamp_usec;
+      case NavigationState::kDataTypeId:
+        if ((decoded = decode_transfer(t, rx_nav_)) && take_nav(src, now_us)) ++navs;
+        break;
+      case CompactNavigationState::kDataTypeId: {
+        CompactNavigationState c;
+        if ((decoded = decode_transfer(t, c))) {
+          // Only the navigation node's stamps extend its clock; another's is refused by on_nav.
+          const uint64_t stamp =
+              src == cfg_.nodes.navigation ? nav_stamps_.extend(c.timestamp_usec, now_us) : c.timestamp_usec;
+          rx_nav_ = expand(c, stamp);
+          if (take_nav(src, now_us)) ++navs;
         }
         break;
       }
@@ -217,6 +225,12 @@ void FcNode::send_boot_log() {
   char text[LogMessage::kMaxTextLen + 1];
   const size_t len = describe(boot_, text, sizeof text);
   send_log(boot_.cause == ResetCause::kFault ? LogMessage::kError : LogMessage::kWarning, text, len);
+}
+
+bool FcNode::take_nav(uint8_t source, uint64_t now_us) {
+  if (fc_.on_nav(source, rx_nav_, now_us) != Rejection::kNone) return false;
+  last_nav_stamp_us_ = rx_nav_.timestamp_usec;
+  return true;
 }
 
 bool step_on_navigation(FcNode& node, uint64_t& now_us) {

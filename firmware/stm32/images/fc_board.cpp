@@ -30,7 +30,7 @@ constexpr uint8_t kPrioCanRx = 1, kPrioCanTxAndStatus = 2, kPrioControlLoop = 6;
 // CAN1's interrupts (RM0090 table 61).
 constexpr unsigned kCan1TxIrq = 19, kCan1Rx0Irq = 20, kCan1Rx1Irq = 21, kCan1SceIrq = 22;
 // The message types the flight controller takes (docs/bus.md).
-constexpr uint16_t kReceivedTypes[] = {20653, 20650, 20651, 20652, 1034, 341};
+constexpr uint16_t kReceivedTypes[] = {20653, 20654, 20650, 20651, 20652, 1034, 341};
 
 stm32::MicrosecondClock g_clock;
 Can* g_can = nullptr;

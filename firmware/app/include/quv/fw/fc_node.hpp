@@ -10,6 +10,7 @@
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/fw/boot_report.hpp"
 #include "quv/fw/flight_controller.hpp"
+#include "quv/fw/nav_stamp_extender.hpp"
 #include "quv/fw/param_store.hpp"
 #include "quv/fw/unique_id.hpp"
 #include "quv/hal/dronecan_node.hpp"
@@ -106,6 +107,8 @@ class FcNode {
  private:
   dronecan::NodeStatus node_status(uint64_t now_us, const StepOutput& last) const;
   void send_node_status(uint64_t now_us, const StepOutput& last);
+  // rx_nav_ (from either navigation message) to the flight controller; true if it took it.
+  bool take_nav(uint8_t source, uint64_t now_us);
   // Out of line and cold (fc_node_services.cpp): the message path of poll() is one switch, and a
   // GetNodeInfo response and its payload (some 400 bytes of stack more on the MCU) live only in
   // their own frame.
@@ -129,6 +132,7 @@ class FcNode {
   // Reused every period: a fresh message is a memset each (20 commands; 48 bytes of state).
   dronecan::EscRawCommand esc_command_{};
   dronecan::NavigationState rx_nav_{};
+  NavStampExtender nav_stamps_;  // the compact message's 24-bit stamps
   uint64_t boot_us_ = 0, last_status_us_ = 0;
   bool booted_ = false;
   bool status_sent_ = false;

@@ -11,6 +11,7 @@
 #include "quv/dronecan/messages/message_helpers.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
