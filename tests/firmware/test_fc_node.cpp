@@ -1374,6 +1374,7 @@ FuzzStats run_fuzz(uint32_t seed, int ticks) {
   EXPECT_EQ(n.peer_status_received, model.peer_status);
   EXPECT_EQ(n.undecodable, model.undecodable);
   EXPECT_EQ(n.unexpected_type, 0u);
+  EXPECT_EQ(rig.ctl().total_rejected(), c.total_rejected()) << "the running total is the sum of the counters";
   EXPECT_EQ(rig.fc_loopback().stats().rx_overruns, 0u);
   EXPECT_EQ(rig.raw.size(), size_t(ticks));
   // The run went through what it was meant to.

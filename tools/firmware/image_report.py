@@ -55,8 +55,15 @@ def symbol(title):
     return title.rsplit(":", 1)[-1]
 
 
+LTRANS = re.compile(r"([^/\\]+)\.elf\.ltrans\d+\.ltrans\.ci$")
+
+
 def image_of(path):
-    """The CMake target whose objects hold this .ci file (its CMakeFiles/<target>.dir), or None."""
+    """The CMake target whose objects hold this .ci file (its CMakeFiles/<target>.dir), or for the
+    code of a link-time optimised image the image itself (<image>.elf.ltrans<N>.ltrans.ci), or None."""
+    m = LTRANS.search(path)
+    if m:
+        return m.group(1)
     m = re.search(r"CMakeFiles[/\\]([^/\\]+)\.dir[/\\]", path)
     return m.group(1) if m else None
 
@@ -69,6 +76,11 @@ def read_callgraphs(directory, image):
     node = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
     edge = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
     paths = glob.glob(os.path.join(directory, "**", "*.ci"), recursive=True)
+    # A link-time optimised image has its whole call graph in its own files; reading only those
+    # also keeps out the files of an image being linked beside it (a parallel build).
+    own = [p for p in paths if LTRANS.search(p) and image_of(p) == image]
+    if own:
+        paths = own
     defines_main = set()
     for path in paths:
         with open(path, errors="replace") as f:

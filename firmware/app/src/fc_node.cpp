@@ -22,7 +22,7 @@ uint16_t fc_status_code(const FlightController& fc, const StepOutput& last, uint
   if (fc.holding_last_setpoint()) code |= 1u << 5;
   if (last.alloc_flags & (kAllocThrustReduced | kAllocMomentsScaled)) code |= 1u << 6;
   if (last.controller_ran && (last.control_flags & kCtrlRejected)) code |= 1u << 7;
-  code |= static_cast<uint16_t>((fc.counters().total_rejected() & 0xFFu) << 8);
+  code |= static_cast<uint16_t>((fc.total_rejected() & 0xFFu) << 8);
   return code;
 }
 
@@ -152,7 +152,7 @@ StepOutput FcNode::tick(uint64_t now_us) {
     surfacing_told_ = fc_.counters().surfacing_entries;
     send_surfacing_log();
   }
-  const bool new_rejections = fc_.counters().total_rejected() != rejected_at_status_;
+  const bool new_rejections = fc_.total_rejected() != rejected_at_status_;
   ++ticks_since_status_;
   if (mode_changed || !status_sent_ || now_us - last_status_us_ >= 1000000 ||
       ticks_since_status_ >= ticks_per_second_ || (new_rejections && ticks_since_status_ >= kStatusMinTicks))
@@ -260,7 +260,7 @@ void FcNode::send_node_status(uint64_t now_us, const StepOutput& last) {
   status_sent_ = true;
   ++statuses_sent_;
   ticks_since_status_ = 0;
-  rejected_at_status_ = fc_.counters().total_rejected();
+  rejected_at_status_ = fc_.total_rejected();
 }
 
 }  // namespace quv::fw

@@ -82,6 +82,7 @@ bool FlightController::on_peer_status(uint8_t source, const dronecan::NodeStatus
 
 Rejection FlightController::reject(Rejection r) {
   ++counters_.rejected[static_cast<int>(r)];
+  if (r != Rejection::kNone && r != Rejection::kCommandNotForUs) ++total_rejected_;  // as FcCounters::total_rejected
   return r;
 }
 
@@ -100,20 +101,39 @@ bool FlightController::setpoint_fresh(uint64_t now_us) const {
   return have_setpoint_ && now_us >= setpoint_rx_us_ && now_us - setpoint_rx_us_ <= cfg_.setpoint_timeout_us;
 }
 
-Rejection FlightController::on_nav(uint8_t source, const dronecan::NavigationState& m, uint64_t now_us) {
-  if (source != cfg_.nodes.navigation) return reject(Rejection::kNavFromUnknownNode);
-  const float v[10] = {m.xi, m.eta, m.zeta, m.phi, m.theta, m.u, m.v, m.w, m.p, m.q};
-  if (!all_finite(v, 10)) return reject_nav(Rejection::kNavNonFinite);
+// Why a navigation sample is refused, in the order the reasons are told (a NaN before a flipped
+// vehicle before an implausible magnitude); kNone if it is not. Off the path of good samples.
+Rejection FlightController::classify_bad_nav(const float v[10], uint32_t& attitude_mrad) const {
+  if (!all_finite(v, 10)) return Rejection::kNavNonFinite;
   const NavState<Scalar> x{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]};
   if (!nav_state_valid(x, cfg_.controller.max_attitude)) {
     const float worst = std::fmax(std::fabs(x.phi), std::fabs(x.theta));
-    return reject_nav(Rejection::kNavAttitude, worst < 1.0e6f ? static_cast<uint32_t>(worst * 1000.0f) : 1000000000u);
+    attitude_mrad = worst < 1.0e6f ? static_cast<uint32_t>(worst * 1000.0f) : 1000000000u;
+    return Rejection::kNavAttitude;
   }
   // Plausible magnitudes: a state beyond these is a sensor fault, not a vehicle.
   for (int i = 0; i < 3; ++i)
-    if (std::fabs(v[i]) > kMaxNavPosition_m) return reject_nav(Rejection::kNavImplausible);
+    if (std::fabs(v[i]) > kMaxNavPosition_m) return Rejection::kNavImplausible;
   for (int i = 5; i < 10; ++i)
-    if (std::fabs(v[i]) > kMaxNavRate) return reject_nav(Rejection::kNavImplausible);
+    if (std::fabs(v[i]) > kMaxNavRate) return Rejection::kNavImplausible;
+  return Rejection::kNone;
+}
+
+Rejection FlightController::on_nav(uint8_t source, const dronecan::NavigationState& m, uint64_t now_us) {
+  if (source != cfg_.nodes.navigation) return reject(Rejection::kNavFromUnknownNode);
+  const float v[10] = {m.xi, m.eta, m.zeta, m.phi, m.theta, m.u, m.v, m.w, m.p, m.q};
+  // Every sample, one comparison a field: a NaN or an infinity fails it as a value beyond its
+  // limit does, and only a sample that fails one is asked which reason it is.
+  const Scalar max_attitude = cfg_.controller.max_attitude;
+  bool good = (std::fabs(v[3]) < max_attitude) & (std::fabs(v[4]) < max_attitude);
+  for (int i = 0; i < 3; ++i) good &= std::fabs(v[i]) <= kMaxNavPosition_m;
+  for (int i = 5; i < 10; ++i) good &= std::fabs(v[i]) <= kMaxNavRate;
+  if (!good) {
+    uint32_t attitude_mrad = 0;
+    const Rejection why = classify_bad_nav(v, attitude_mrad);
+    if (why != Rejection::kNone) return reject_nav(why, attitude_mrad);
+  }
+  const NavState<Scalar> x{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]};
   // A timestamp a little older than the last is a reordered sample; one far older means the
   // navigation source restarted its clock (or the last one was stamped wrongly far ahead):
   // start again from it rather than refuse every later sample.

@@ -1,7 +1,8 @@
 // The instruction-count image (tools/insn-count.sh runs it in QEMU): the flight controller's full
 // control step on recorded helix navigation states, and its parts, counted with TIM2 under
-// -icount. One full step is what the board does every period: the eight NavigationState frames
-// received and decoded, the reference, the outer law, NITSMC, the allocation, and the RawCommand
+// -icount. One full step is what the board does every period: the navigation state received and
+// decoded (eight frames of quv.NavigationState, or four of quv.CompactNavigationState: both are
+// measured), the reference, the outer law, NITSMC, the allocation, and the RawCommand
 // encoded and sent. Prints min / median / max per part; the last line is the full step.
 #include <cstdint>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/message_helpers.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/fw/fc_node.hpp"
@@ -85,12 +87,21 @@ template <class T> void queue_message(BenchPort& port, const T& msg, uint8_t sou
   while (frames.next(f)) port.queue(f);
 }
 
+dronecan::CompactNavigationState compact_nav_of(const Record& r);
+[[noreturn]] void fail(const char* why);
+
 dronecan::NavigationState nav_of(const Record& r) {
   dronecan::NavigationState m;
   m.timestamp_usec = r.t_us;
   float* const fields[10] = {&m.xi, &m.eta, &m.zeta, &m.phi, &m.theta, &m.u, &m.v, &m.w, &m.p, &m.q};
   for (int i = 0; i < 10; ++i) *fields[i] = r.x[i];
   return m;
+}
+
+dronecan::CompactNavigationState compact_nav_of(const Record& r) {
+  dronecan::CompactNavigationState c;
+  if (!dronecan::compact_from(nav_of(r), c)) fail("a recorded state is outside the compact message's range");
+  return c;
 }
 
 // Min, median, max of n counts (sorts them).
@@ -116,7 +127,7 @@ void print(const char* name, uint32_t* v, uint32_t n) {
 }
 
 uint32_t g_receive[kMaxStates], g_tick[kMaxStates], g_full[kMaxStates], g_law[kMaxStates], g_alloc[kMaxStates],
-    g_encode[kMaxStates];
+    g_encode[kMaxStates], g_receive_compact[kMaxStates], g_full_compact[kMaxStates];
 
 uint32_t load_states(const char* path) {
   const int h = sh::open_read(path);
@@ -133,19 +144,15 @@ uint32_t load_states(const char* path) {
   sh::exit(1);
 }
 
-}  // namespace
-
-int main() {
-  const uint32_t n = load_states("states.bin");
-  if (n < 10) fail("cannot read states.bin (48-byte records) in QEMU's working directory");
+// The full step as the board runs it, on every recorded state: the navigation message (the full
+// one or the compact one) queued, poll() and tick() counted. Returns the RawCommand checksum.
+template <class NavMessage>
+uint32_t fly(fw::FcNode& node, BenchPort& port, uint32_t n, NavMessage (*message_of)(const Record&), uint32_t* receive,
+             uint32_t* tick, uint32_t* full) {
+  const fw::FcConfig& cfg = node.config();
   stm32::InstructionCounter counter;
-
-  // The full step, as the board runs it.
-  static BenchPort port;
-  const fw::FcConfig cfg = fw::default_fc_config();
-  static fw::FcNode node(port, cfg);
   const uint64_t t0 = g_states[0].t_us;
-  queue_message(port, nav_of(g_states[0]), kNavNode, 0, 8);
+  queue_message(port, message_of(g_states[0]), kNavNode, 0, 8);
   dronecan::TrajectoryCommand tc;
   tc.kind = dronecan::TrajectoryCommand::kKindHelix;
   queue_message(port, tc, kCommander, 0, 6);
@@ -158,17 +165,34 @@ int main() {
   uint32_t checksum = 0;
   for (uint32_t k = 1; k < n; ++k) {
     const uint64_t t = g_states[k].t_us;
-    queue_message(port, nav_of(g_states[k]), kNavNode, static_cast<uint8_t>(k & 31u), 8);
+    queue_message(port, message_of(g_states[k]), kNavNode, static_cast<uint8_t>(k & 31u), 8);
     const uint32_t c0 = stm32::InstructionCounter::now();
     node.poll(t);
     const uint32_t c1 = stm32::InstructionCounter::now();
     node.tick(t);
-    g_full[k - 1] = counter.since(c0);
-    g_receive[k - 1] = c1 - c0 > counter.overhead() ? c1 - c0 - counter.overhead() : 0;
-    g_tick[k - 1] = counter.since(c1);
+    full[k - 1] = counter.since(c0);
+    receive[k - 1] = c1 - c0 > counter.overhead() ? c1 - c0 - counter.overhead() : 0;
+    if (tick != nullptr) tick[k - 1] = counter.since(c1);
     for (uint8_t i = 0; i < port.last_sent().len; ++i) checksum = checksum * 31u + port.last_sent().data[i];
   }
   if (node.controller().counters().control_steps != n - 1) fail("not every state gave a control step");
+  return checksum;
+}
+
+}  // namespace
+
+int main() {
+  const uint32_t n = load_states("states.bin");
+  if (n < 10) fail("cannot read states.bin (48-byte records) in QEMU's working directory");
+  stm32::InstructionCounter counter;
+  // The full step, as the board runs it: with quv.NavigationState, and with the compact message.
+  static BenchPort port, compact_port;
+  const fw::FcConfig cfg = fw::default_fc_config();
+  static fw::FcNode node(port, cfg), compact_node(compact_port, cfg);
+  const uint32_t checksum = fly(node, port, n, nav_of, g_receive, g_tick, g_full);
+  const uint32_t compact_checksum = fly(compact_node, compact_port, n, compact_nav_of, g_receive_compact, nullptr,
+                                        g_full_compact);
+  const uint64_t t0 = g_states[0].t_us;
 
   // The parts on their own, on the same states: the law, the allocation, the encoding.
   TrackingController<fw::Scalar, NitsmcInnerLoop<fw::Scalar>> law(cfg.controller, cfg.gains);
@@ -197,9 +221,11 @@ int main() {
   const uint32_t steps = n - 1;
   char text[160];
   fw::TextLine(text, sizeof text).text("insn-bench: ").dec(steps).text(" helix steps, counter overhead ")
-      .dec(counter.overhead()).text(" instructions (subtracted), RawCommand checksum ").hex(checksum).text("\n");
+      .dec(counter.overhead()).text(" instructions (subtracted), RawCommand checksums ").hex(checksum).text(" ").hex(compact_checksum)
+      .text(" (full, compact navigation)\n");
   sh::write0(text);
   print("receive (8 NavigationState frames, decode)", g_receive, steps);
+  print("receive (4 CompactNavigationState frames, decode)", g_receive_compact, steps);
   print("law (reference, outer law, NITSMC)", g_law, steps);
   print("allocation", g_alloc, steps);
   print("encode (RawCommand, one frame)", g_encode, steps);
@@ -207,6 +233,7 @@ int main() {
   fw::TextLine(text, sizeof text).text("stack: ").dec(uint32_t(cortex_m::stack_high_water_bytes())).text(" of ")
       .dec(uint32_t(cortex_m::stack_size_bytes())).text(" bytes used\n");
   sh::write0(text);
-  print("full step", g_full, steps);
+  print("full step with NavigationState (8 frames)", g_full, steps);
+  print("full step", g_full_compact, steps);
   sh::exit(0);
 }

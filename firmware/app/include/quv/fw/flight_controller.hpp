@@ -123,6 +123,8 @@ class FlightController {
   /// In track-setpoint with setpoints lost for long: rising to, or holding just below, the surface.
   bool surfacing() const { return mode_ == FlightMode::TrackSetpoint && surfacing_; }
   const FcCounters& counters() const { return counters_; }
+  /// counters().total_rejected(), kept as the rejections come: the node asks every period.
+  uint32_t total_rejected() const { return total_rejected_; }
   const EscMonitor& escs() const { return escs_; }
   const PeerMonitor& peers() const { return peers_; }
   /// What put it in a failsafe the last time (kind kNone before that).
@@ -139,6 +141,8 @@ class FlightController {
   FailsafeCause failsafe_cause(uint64_t now_us) const;
   void enter_failsafe(const FailsafeCause& c);
   Rejection reject_nav(Rejection r, uint32_t attitude_mrad = 0);
+  uint32_t total_rejected_ = 0;
+  [[gnu::noinline, gnu::cold]] Rejection classify_bad_nav(const float v[10], uint32_t& attitude_mrad) const;
   Rejection reject(Rejection r);
   bool setpoint_in_envelope(const dronecan::TrajectorySetpoint& msg) const;
   void arm(FlightMode mode, uint64_t now_us);
