@@ -50,7 +50,10 @@ bool TransferFrames::next(hal::CanFrame& f) {
   f.rtr = f.error = f.fd = false;
   std::uint8_t len = 0;
   if (count_ == 1) {
-    for (; len < t_.payload_len; ++len) f.data[len] = t_.payload[len];
+    // Through locals: written through f.data, t_'s members would be read again for every byte.
+    const std::uint8_t* const payload = t_.payload;
+    const std::uint8_t n = static_cast<std::uint8_t>(t_.payload_len);
+    for (; len < n; ++len) f.data[len] = payload[len];
   } else {
     // The stream is [crc_lo, crc_hi, payload...]; byte k of it is crc byte k for k < 2.
     const std::size_t stream_len = t_.payload_len + kTransferCrcBytes;

@@ -1,6 +1,7 @@
 #include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <initializer_list>
 
 #include "quv/dronecan/bit_codec.hpp"
@@ -20,12 +21,19 @@ bool in_range(const Compact& m) {
   return (m.timestamp_usec & ~Compact::kTimestampMask) == 0;
 }
 
-// Little-endian, sign-extended from bit 23.
-std::int32_t int24_at(const std::uint8_t* p) {
-  const std::uint32_t raw = static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
-                            (static_cast<std::uint32_t>(p[2]) << 16);
-  return static_cast<std::int32_t>(raw << 8) >> 8;
+// The four bytes at p as a little-endian number: one load on a little-endian MCU.
+std::uint32_t load_le32(const std::uint8_t* p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, sizeof v);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  v = __builtin_bswap32(v);
+#endif
+  return v;
 }
+
+// A 24-bit field sign-extended from bit 23. It reads the byte after the field too: every 24-bit
+// field of the message has another field after it.
+std::int32_t int24_at(const std::uint8_t* p) { return static_cast<std::int32_t>(load_le32(p) << 8) >> 8; }
 std::int16_t int16_at(const std::uint8_t* p) {
   return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8)));
 }
@@ -60,8 +68,7 @@ bool decode(const std::uint8_t* payload, std::size_t len, Compact& msg) {
   // byte boundary, so the DSDL layout is the fields' little-endian bytes back to back (encode()
   // writes them with the bit writer, the definition; the tests hold the two to each other).
   if (payload == nullptr || len < Compact::kMaxPayloadLen) return false;
-  msg.timestamp_usec = static_cast<std::uint32_t>(payload[0]) | (static_cast<std::uint32_t>(payload[1]) << 8) |
-                       (static_cast<std::uint32_t>(payload[2]) << 16);
+  msg.timestamp_usec = load_le32(payload) & Compact::kTimestampMask;
   msg.xi_mm = int24_at(payload + 3);
   msg.eta_mm = int24_at(payload + 6);
   msg.zeta_mm = int24_at(payload + 9);
