@@ -45,7 +45,7 @@ Sample sample_now(double t_s, ScenarioKind scenario, const ActuatedPlant& vehicl
 
 int main(int argc, char** argv) {
   CLI::App app{"quv-plant: the simulated QUV as a CAN node (four ESCs and the navigation sensor)"};
-  std::string iface, scenario_name = "helix", out_dir, log_path, params_file;
+  std::string iface, scenario_name = "helix", out_dir, log_path, params_file, nav_message = "full";
   int node_id = 20, fc_node = 10;
   double dt_s = 0.001, nav_hz = 100.0, esc_status_hz = 10.0, duration_s = 0.0, answer_timeout_s = 5.0,
          esc_timeout_s = kEscCommandTimeout_s;
@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
   app.add_option("--node-id", node_id, "this node's ID (navigation and ESCs)")->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--fc-node", fc_node, "the flight controller's node ID")->check(CLI::Range(1, 127))->capture_default_str();
   app.add_option("--scenario", scenario_name, "helix | aggressive | depth: the initial state, and the reference the log compares with")
+      ->capture_default_str();
+  app.add_option("--nav-message", nav_message,
+                 "full | compact: quv.NavigationState (8 frames) or quv.CompactNavigationState (4 frames)")
       ->capture_default_str();
   app.add_option("--dt", dt_s, "plant integration step, s")->check(cli::positive_finite())->capture_default_str();
   app.add_option("--nav-hz", nav_hz, "navigation state rate, Hz (a whole number of plant steps)")
@@ -87,6 +90,8 @@ int main(int argc, char** argv) {
 
   const auto scenario = parse_scenario(scenario_name);
   if (!scenario) return fail(2, "unknown scenario '" + scenario_name + "' (expected helix, aggressive or depth)");
+  if (nav_message != "full" && nav_message != "compact")
+    return fail(2, "unknown --nav-message '" + nav_message + "' (expected full or compact)");
   RunConfig cfg;  // for validation and the summary: the plant step and the navigation rate
   cfg.scenario = *scenario;
   cfg.dt_s = dt_s;
@@ -120,7 +125,9 @@ int main(int argc, char** argv) {
   ActuatedPlant vehicle(plant, ActuatorKind::Thrusters, params.actuator_limit, params.thrusters, initial_state(*scenario),
                         esc_timeout_s);
   vehicle.set_current(params.current);
-  PlantNode node(*port, {uint8_t(node_id), uint8_t(fc_node)}, vehicle);
+  PlantNode node(*port,
+                 {uint8_t(node_id), uint8_t(fc_node), nav_message == "compact" ? NavMessage::kCompact : NavMessage::kFull},
+                 vehicle);
   hal::install_stop_handlers();
 
   const long steps_per_nav = std::lround(1.0 / (nav_hz * dt_s));

@@ -6,6 +6,7 @@
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 
 namespace quv::sim {
@@ -79,6 +80,14 @@ void PlantNode::publish_nav(uint64_t stamp_us) {
   m.w = float(x.w);
   m.p = float(x.p);
   m.q = float(x.q);
+  if (cfg_.nav_message == NavMessage::kCompact) {
+    CompactNavigationState c;
+    if (compact_from(m, c)) {
+      node_.publish(c, kPrioNav);
+      return;
+    }
+    ++counters_.nav_full_fallbacks;  // never a clamped state: the full one says what it is
+  }
   node_.publish(m, kPrioNav);
 }
 

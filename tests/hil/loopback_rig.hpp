@@ -30,7 +30,8 @@ class LoopbackRig {
   /// kModeTrackSetpoint) into setpoint tracking with no setpoints sent.
   explicit LoopbackRig(sim::ScenarioKind kind, uint8_t arm_mode = dronecan::ArmCommand::kModeTrackBuiltin)
       : LoopbackRig(kind, arm_mode, sim::initial_state(kind)) {}
-  LoopbackRig(sim::ScenarioKind kind, uint8_t arm_mode, const NavState<double>& start_state)
+  LoopbackRig(sim::ScenarioKind kind, uint8_t arm_mode, const NavState<double>& start_state,
+              sim::NavMessage nav_message = sim::NavMessage::kFull)
       : fc_port_(bus_.attach()),
         plant_port_(bus_.attach()),
         cmd_port_(bus_.attach()),
@@ -41,7 +42,7 @@ class LoopbackRig {
         plant_(params_.plant, true),
         vehicle_(plant_, sim::ActuatorKind::Thrusters, params_.actuator_limit, params_.thrusters,
                  start_state),
-        plant_node_(plant_link_, {kPlantNode, kFcNode}, vehicle_),
+        plant_node_(plant_link_, {kPlantNode, kFcNode, nav_message}, vehicle_),
         cmd_(cmd_port_, kCommanderNode) {
     // At t = 0: a navigation state, the trajectory, the arm command.
     plant_node_.publish_nav(0);

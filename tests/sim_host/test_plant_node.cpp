@@ -11,6 +11,7 @@
 #include "quv/dronecan/messages/esc_raw_command.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/hal/dronecan_node.hpp"
 #include "quv/hal/loopback_bus.hpp"
@@ -41,6 +42,7 @@ class PlantNodeTest : public ::testing::Test {
         stranger_(stranger_port_, kStrangerId),
         listener_(listener_port_, 99) {
     listener_.subscribe<NavigationState>();
+    listener_.subscribe<CompactNavigationState>();
     listener_.subscribe<EscStatus>();
     listener_.subscribe<NodeStatus>();
   }
@@ -167,6 +169,43 @@ TEST_F(PlantNodeNavTest, PublishNavSendsTheStateRoundedToFloat) {
   EXPECT_EQ(m.w, static_cast<float>(2.0 / 3));
   EXPECT_EQ(m.p, static_cast<float>(1.0 / 9));
   EXPECT_EQ(m.q, static_cast<float>(-1.0 / 11));
+}
+
+// --nav-message compact: the same state in quv.CompactNavigationState, rounded to its units by
+// hand here; a state beyond the compact range (zeta 123.5 m is inside, 9 km is not) goes out as the
+// full message, counted.
+TEST_F(PlantNodeNavTest, CompactNavCarriesTheStateOrFallsBackToTheFullMessage) {
+  hal::LoopbackPort& port = bus_.attach();
+  PlantNode compact(port, PlantNodeConfig{kPlantId, kFcId, NavMessage::kCompact}, vehicle_);
+  compact.publish_nav(0x1234567890ull);
+  std::vector<RxTransfer> got = received();
+  ASSERT_EQ(got.size(), 1u);
+  CompactNavigationState c;
+  ASSERT_TRUE(decode_transfer(got[0], c)) << "data type " << got[0].data_type_id;
+  EXPECT_EQ(c.timestamp_usec, 0x567890u) << "the low 24 bits";
+  EXPECT_EQ(c.xi_mm, 333);       // 1/3 m
+  EXPECT_EQ(c.eta_mm, -286);     // -2/7 m = -285.71 mm
+  EXPECT_EQ(c.zeta_mm, 123457);  // 123.456789 m
+  EXPECT_EQ(c.phi_100urad, 1000);
+  EXPECT_EQ(c.theta_100urad, -2000);
+  EXPECT_EQ(c.u_mm_s, 333);
+  EXPECT_EQ(c.v_mm_s, 0);
+  EXPECT_EQ(c.w_mm_s, 667);
+  EXPECT_EQ(c.p_mrad_s, 111);
+  EXPECT_EQ(c.q_mrad_s, -91);
+  EXPECT_EQ(compact.counters().nav_full_fallbacks, 0u);
+
+  ActuatedPlant far(plant_, ActuatorKind::Ideal, SimParams{}.actuator_limit, t200_thrusters(),
+                    NavState<double>{9000.0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  hal::LoopbackPort& port2 = bus_.attach();
+  PlantNode far_node(port2, PlantNodeConfig{kPlantId, kFcId, NavMessage::kCompact}, far);
+  far_node.publish_nav(7);
+  got = received();
+  ASSERT_EQ(got.size(), 1u);
+  NavigationState m;
+  ASSERT_TRUE(decode_transfer(got[0], m)) << "the full message: 9 km is beyond int24 mm";
+  EXPECT_EQ(m.xi, 9000.0f);
+  EXPECT_EQ(far_node.counters().nav_full_fallbacks, 1u);
 }
 
 TEST_F(PlantNodeNavTest, PublishNavFollowsTheVehicle) {

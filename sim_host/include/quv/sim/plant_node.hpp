@@ -12,9 +12,15 @@
 
 namespace quv::sim {
 
+/// Which message carries the navigation state: quv.NavigationState (8 frames, float32) or
+/// quv.CompactNavigationState (4 frames, scaled integers; a state outside its range goes out as
+/// the full message, counted in PlantNodeCounters::nav_full_fallbacks).
+enum class NavMessage { kFull, kCompact };
+
 struct PlantNodeConfig {
   uint8_t node_id = 20;
   uint8_t flight_controller = 10;  // the only node whose ESC commands and status count
+  NavMessage nav_message = NavMessage::kFull;
 };
 
 /// Flight mode the flight controller reports in its NodeStatus (bits 0-2 of the vendor code).
@@ -26,6 +32,7 @@ struct PlantNodeCounters {
   uint32_t esc_commands_rejected = 0; // from another node, or fewer than 4 elements
   uint32_t fc_status = 0;             // NodeStatus messages of the flight controller
   uint32_t undecodable = 0;
+  uint32_t nav_full_fallbacks = 0;    // compact asked, but the state was outside its range
 };
 
 /// What one ESC puts in its uavcan.equipment.esc.Status.
