@@ -6,7 +6,9 @@
 # Flies 10 s of the helix on the host (quv-sim, thruster model, 1,001 navigation states), then
 # runs the measurement image (firmware/stm32/images/insn_bench.cpp) on those states in
 # qemu-system-arm under -icount shift=0, where TIM2 counts executed instructions. Prints min,
-# median and max per part; the last line is "full step: MIN MEDIAN MAX instructions". Builds what
+# median and max per part. The full step is measured twice, with the navigation state in
+# quv.NavigationState (8 frames) and in quv.CompactNavigationState (4 frames, the message for fast
+# loops); the last line, "full step: MIN MEDIAN MAX instructions", is the compact one. Builds what
 # it needs (the host preset for quv-sim, the target's preset for the image).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)

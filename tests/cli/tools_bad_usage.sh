@@ -40,7 +40,9 @@ expect_usage_error "--duration: '-5'" quv-plant --can vcan0 --duration -5
 expect_usage_error "--dt: '0'" quv-plant --can vcan0 --dt 0
 expect_usage_error "--esc-timeout: 'inf'" quv-plant --can vcan0 --esc-timeout inf
 expect_usage_error "--esc-dropout wants ESC@SECONDS" quv-plant --can vcan0 --esc-dropout 7@1
+expect_usage_error "unknown --nav-message 'short' (expected full or compact)" quv-plant --can vcan0 --nav-message short
 expect_usage_error "--rates: 'nan'" quv-bus-report --rates nan
+expect_usage_error "--nav-message: short not in {full,compact}" quv-bus-report --nav-message short
 expect_usage_error "--rates: '-1'" quv-bus-report --rates -1
 expect_usage_error "--rates: '0'" quv-bus-report --rates 0
 expect_usage_error "--bitrate: '0'" quv-bus-report --bitrate 0

@@ -304,7 +304,8 @@ bool[<5] flags
         for dtid, name, nbytes in ((20650, 'quv.TrajectorySetpoint', 44),
                                    (20651, 'quv.TrajectoryCommand', 13),
                                    (20652, 'quv.ArmCommand', 2),
-                                   (20653, 'quv.NavigationState', 48)):
+                                   (20653, 'quv.NavigationState', 48),
+                                   (20654, 'quv.CompactNavigationState', 26)):
             t = REGISTRY.message(dtid)
             self.assertIsNotNone(t, name)
             self.assertEqual(t.full_name, name)
@@ -618,6 +619,23 @@ class TestPayloadChecks(unittest.TestCase):
             chk = check(lines_for(1.0, NAV_ID, to_frames(nav_payload(vals), 0, sig)))
             self.assertEqual(errors(chk), {'nav_nonfinite': 1}, bad)
             self.assertIn('w', chk.details['nav_nonfinite'][0])
+
+    def test_compact_navigation_state(self):
+        # The C++ test's hand layout (tests/hal/test_dronecan_compact_nav.cpp), read back signed.
+        sig = REGISTRY.message(20654).signature
+        fields = [(24, 0x123456), (24, -2), (24, 0x7FFFFF), (24, -0x800000),
+                  (16, -1), (16, 0x1234), (16, -32768), (16, 32767), (16, 1), (16, -300), (16, 0x0102)]
+        payload = pack(fields)
+        self.assertEqual(len(payload), 26)
+        frames = to_frames(payload, 3, sig)
+        self.assertEqual(len(frames), 4)
+        with Capture() as cap:
+            chk = check(lines_for(1.0, msg_id(8, 20654, 30), frames))
+        self.assertEqual(errors(chk), {})
+        v = cap.seen[0]
+        names = ['timestamp_usec', 'xi_mm', 'eta_mm', 'zeta_mm', 'phi_100urad', 'theta_100urad',
+                 'u_mm_s', 'v_mm_s', 'w_mm_s', 'p_mrad_s', 'q_mrad_s']
+        self.assertEqual([v[n] for n in names], [f[1] for f in fields])
 
     def test_trajectory_setpoint(self):
         sig = REGISTRY.message(20650).signature

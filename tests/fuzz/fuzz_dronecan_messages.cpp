@@ -8,6 +8,7 @@
 #include "quv/dronecan/messages/log_message.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
@@ -57,6 +58,14 @@ template <> void same_message(const NavigationState& a, const NavigationState& b
   const float fb[10] = {b.xi, b.eta, b.zeta, b.phi, b.theta, b.u, b.v, b.w, b.p, b.q};
   d.array("state", fa, fb, 10);
 }
+template <> void same_message(const CompactNavigationState& a, const CompactNavigationState& b, Differ& d) {
+  d.eq("timestamp_usec", a.timestamp_usec, b.timestamp_usec);
+  const std::int32_t pa[3] = {a.xi_mm, a.eta_mm, a.zeta_mm}, pb[3] = {b.xi_mm, b.eta_mm, b.zeta_mm};
+  d.array("position", pa, pb, 3);
+  const std::int16_t sa[7] = {a.phi_100urad, a.theta_100urad, a.u_mm_s, a.v_mm_s, a.w_mm_s, a.p_mrad_s, a.q_mrad_s};
+  const std::int16_t sb[7] = {b.phi_100urad, b.theta_100urad, b.u_mm_s, b.v_mm_s, b.w_mm_s, b.p_mrad_s, b.q_mrad_s};
+  d.array("attitude, velocities, rates", sa, sb, 7);
+}
 template <> void same_message(const TrajectoryCommand& a, const TrajectoryCommand& b, Differ& d) {
   d.eq("kind", a.kind, b.kind);
   d.eq("start_offset_s", a.start_offset_s, b.start_offset_s);
@@ -77,7 +86,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const std::uint8_t* p = data + 1;
   const std::size_t n = size - 1;
-  switch (data[0] % 8) {
+  switch (data[0] % 9) {
     case 0: round_trip<EscRawCommand>(p, n, "EscRawCommand"); break;
     case 1: round_trip<EscStatus>(p, n, "EscStatus"); break;
     case 2: round_trip<NodeStatus>(p, n, "NodeStatus"); break;
@@ -85,6 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 4: round_trip<ArmCommand>(p, n, "ArmCommand"); break;
     case 5: round_trip<NavigationState>(p, n, "NavigationState"); break;
     case 6: round_trip<TrajectoryCommand>(p, n, "TrajectoryCommand"); break;
+    case 8: round_trip<CompactNavigationState>(p, n, "CompactNavigationState"); break;
     default: round_trip<TrajectorySetpoint>(p, n, "TrajectorySetpoint"); break;
   }
   return 0;

@@ -28,6 +28,7 @@
 #include "quv/dronecan/messages/message_helpers.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
 #include "quv/dronecan/messages/quv_arm_command.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_trajectory_command.hpp"
 #include "quv/dronecan/messages/quv_trajectory_setpoint.hpp"
@@ -54,7 +55,7 @@ template <class T> DataTypeRegistration reg() {
 // What both receivers take; the flight controller's caps the types beyond its 64-byte buffer.
 const DataTypeRegistration kTypes[] = {
     reg<EscRawCommand>(),      reg<EscStatus>(),          reg<NodeStatus>(),         reg<LogMessage>(),
-    reg<ArmCommand>(),         reg<NavigationState>(),    reg<TrajectoryCommand>(),  reg<TrajectorySetpoint>(),
+    reg<ArmCommand>(),         reg<NavigationState>(),    reg<CompactNavigationState>(),    reg<TrajectoryCommand>(),  reg<TrajectorySetpoint>(),
     reg<GetNodeInfoRequest>(), reg<GetNodeInfoResponse>(), reg<RestartNodeRequest>(), reg<ParamGetSetRequest>(),
     reg<ParamExecuteOpcodeRequest>(),
 };

@@ -36,7 +36,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 OUT = os.path.join(REPO, "tests", "fuzz", "corpus")
 
 # Selector bytes of the round-trip targets (fuzz_dronecan_messages.cpp, fuzz_dronecan_services.cpp).
-MESSAGE_SELECTOR = {1030: 0, 1034: 1, 341: 2, 16383: 3, 20652: 4, 20653: 5, 20651: 6, 20650: 7}
+MESSAGE_SELECTOR = {1030: 0, 1034: 1, 341: 2, 16383: 3, 20652: 4, 20653: 5, 20651: 6, 20650: 7, 20654: 8}
 NAV_TYPE = 20653
 
 

@@ -14,6 +14,7 @@
 #include "quv/dronecan/messages/esc_status.hpp"
 #include "quv/dronecan/messages/message_helpers.hpp"
 #include "quv/dronecan/messages/node_status.hpp"
+#include "quv/dronecan/messages/quv_compact_navigation_state.hpp"
 #include "quv/dronecan/messages/quv_navigation_state.hpp"
 
 using namespace quv;
@@ -53,15 +54,21 @@ int run(int argc, char** argv) {
   app.add_option("--bitrate", bitrate, "bus bit rate, bit/s")->check(cli::finite_range(1000, 1e7))->capture_default_str();
   app.add_option("--esc-status-hz", esc_status_hz, "ESC Status rate per ESC, Hz")->check(cli::finite_range(0, 1e4))
       ->capture_default_str();
+  std::string nav_message = "full";
+  app.add_option("--nav-message", nav_message,
+                 "full | compact: quv.NavigationState (8 frames) or quv.CompactNavigationState (4 frames)")
+      ->check(CLI::IsMember({"full", "compact"}))
+      ->capture_default_str();
   if (const int rc = cli::parse(app, argc, argv, "quv-bus-report"); rc >= 0) return rc;
 
   EscRawCommand cmd;
   cmd.count = 4;
   EscStatus status;
   NodeStatus heartbeat;
-  NavigationState nav;
-  std::vector<Traffic> per_step{measure(cmd, "uavcan.equipment.esc.RawCommand (4 ESCs)", "quv-fc"),
-                                measure(nav, "quv.NavigationState", "navigation (quv-plant)")};
+  const Traffic nav = nav_message == "compact"
+                          ? measure(CompactNavigationState{}, "quv.CompactNavigationState", "navigation (quv-plant)")
+                          : measure(NavigationState{}, "quv.NavigationState", "navigation (quv-plant)");
+  std::vector<Traffic> per_step{measure(cmd, "uavcan.equipment.esc.RawCommand (4 ESCs)", "quv-fc"), nav};
   const Traffic esc = measure(status, "uavcan.equipment.esc.Status (x4 ESCs)", "ESCs (quv-plant)");
   const Traffic hb = measure(heartbeat, "uavcan.protocol.NodeStatus (x3 nodes)", "every node");
 
