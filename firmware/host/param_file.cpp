@@ -79,16 +79,25 @@ std::string load_param_file(const std::string& path, fw::FcConfig& cfg) {
   return "";
 }
 
+std::string param_value_text(const ParamValue& v) {
+  char b[32];
+  std::to_chars_result r{b, {}};
+  switch (v.tag) {
+    case ParamValue::Tag::kReal: r = std::to_chars(b, b + sizeof b, v.real_value); break;
+    case ParamValue::Tag::kInteger: r = std::to_chars(b, b + sizeof b, v.integer_value); break;
+    case ParamValue::Tag::kBoolean: return v.boolean_value ? "true" : "false";
+    case ParamValue::Tag::kString: return "\"" + std::string(v.string_value, v.string_len) + "\"";
+    case ParamValue::Tag::kEmpty: return "(empty)";
+  }
+  return std::string(b, r.ptr);
+}
+
 std::string param_file_text(const fw::FcConfig& cfg) {
   std::string out = "{\n";
   for (size_t i = 0; i < fw::fc_param_count(); ++i) {
     const fw::FcParam& p = *fw::fc_param_at(i);
-    const ParamValue v = fw::read_fc_param(p, cfg);
-    char num[32];
-    // Shortest text that reads back as the same float (or integer).
-    const std::to_chars_result r = v.tag == ParamValue::Tag::kReal ? std::to_chars(num, num + sizeof num, v.real_value)
-                                                                   : std::to_chars(num, num + sizeof num, v.integer_value);
-    out += "  \"" + std::string(p.name) + "\": " + std::string(num, r.ptr) + (i + 1 < fw::fc_param_count() ? ",\n" : "\n");
+    const std::string value = param_value_text(fw::read_fc_param(p, cfg));
+    out += "  \"" + std::string(p.name) + "\": " + value + (i + 1 < fw::fc_param_count() ? ",\n" : "\n");
   }
   return out + "}\n";
 }

@@ -5,6 +5,7 @@
 // nested layout, so that what a tool lists is what the file says.
 #include <string>
 
+#include "quv/dronecan/services/param_value.hpp"
 #include "quv/fw/fc_config.hpp"
 #include "quv/fw/param_store.hpp"
 
@@ -17,6 +18,11 @@ std::string load_param_file(const std::string& path, fw::FcConfig& cfg);
 
 /// Every parameter of `cfg`, as load_param_file reads them (reals to float's shortest round trip).
 std::string param_file_text(const fw::FcConfig& cfg);
+
+/// A parameter value as the file writes it and quv-cmd shows it: a real as the shortest text that
+/// reads back as the same float, an integer in decimal, a boolean as true/false, a string quoted,
+/// an empty value as "(empty)".
+std::string param_value_text(const dronecan::ParamValue& v);
 
 class ParamFile final : public fw::ParamStore {
  public:

@@ -121,5 +121,28 @@ TEST_F(ParamFileTest, EraseRemovesTheFileAndSaveIntoNowhereFails) {
   EXPECT_NE(nowhere.error().find("no/such/dir"), std::string::npos) << nowhere.error();
 }
 
+// The text of each kind of value, by hand: a float's shortest round trip (0.1f is "0.1", not
+// 0.100000001), integers in decimal, and the kinds a parameter file never holds but a node may answer.
+TEST(ParamValueText, EachKindByHand) {
+  dronecan::ParamValue v;
+  v.tag = dronecan::ParamValue::Tag::kReal;
+  v.real_value = 0.1f;
+  EXPECT_EQ(param_value_text(v), "0.1");
+  v.real_value = -2.5e-7f;
+  EXPECT_EQ(param_value_text(v), "-2.5e-07");
+  v.tag = dronecan::ParamValue::Tag::kInteger;
+  v.integer_value = -9007199254740993;
+  EXPECT_EQ(param_value_text(v), "-9007199254740993");
+  v.tag = dronecan::ParamValue::Tag::kBoolean;
+  v.boolean_value = true;
+  EXPECT_EQ(param_value_text(v), "true");
+  v.tag = dronecan::ParamValue::Tag::kString;
+  std::memcpy(v.string_value, "abc", 3);
+  v.string_len = 3;
+  EXPECT_EQ(param_value_text(v), "\"abc\"");
+  v.tag = dronecan::ParamValue::Tag::kEmpty;
+  EXPECT_EQ(param_value_text(v), "(empty)");
+}
+
 }  // namespace
 }  // namespace quv::fwhost

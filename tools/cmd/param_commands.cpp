@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "param_file.hpp"
 #include "quv/dronecan/services/param_execute_opcode.hpp"
 #include "quv/dronecan/services/param_get_set.hpp"
 #include "quv/dronecan/services/restart_node.hpp"
@@ -26,19 +27,7 @@ std::string no_answer(const char* what, uint8_t node, double timeout_s) {
   return b;
 }
 
-// The shortest text that reads back as the same float or integer (as quv-fc's parameter file).
-std::string text_of(const ParamValue& v) {
-  char b[32];
-  std::to_chars_result r{b, {}};
-  switch (v.tag) {
-    case ParamValue::Tag::kReal: r = std::to_chars(b, b + sizeof b, v.real_value); break;
-    case ParamValue::Tag::kInteger: r = std::to_chars(b, b + sizeof b, v.integer_value); break;
-    case ParamValue::Tag::kBoolean: return v.boolean_value ? "true" : "false";
-    case ParamValue::Tag::kString: return "\"" + std::string(v.string_value, v.string_len) + "\"";
-    case ParamValue::Tag::kEmpty: return "(empty)";
-  }
-  return std::string(b, r.ptr);
-}
+std::string text_of(const ParamValue& v) { return fwhost::param_value_text(v); }
 std::string text_of(const ParamNumericValue& v) {
   ParamValue p;
   if (v.tag == ParamNumericValue::Tag::kEmpty) return "-";
