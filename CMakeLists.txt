@@ -17,10 +17,21 @@ if(CMAKE_CROSSCOMPILING)
   # An explicit double in float code passes -Wdouble-promotion: tests also look for soft-double
   # calls in the images (firmware/stm32/CMakeLists.txt).
   add_compile_options(-Wdouble-promotion)
+  # The chip and its QEMU board follow the core: the Cortex-M4F images are for the STM32F405 (QEMU
+  # netduinoplus2), the Cortex-M3 ones for the STM32F205 (QEMU netduino2), which has no FPU.
+  if(QUV_MCU_CORE STREQUAL "cortex-m3")
+    set(QUV_CHIP stm32f205)
+    set(QUV_QEMU_BOARD netduino2)
+  else()
+    set(QUV_CHIP stm32f405)
+    set(QUV_QEMU_BOARD netduinoplus2)
+  endif()
   add_subdirectory(control)
   add_subdirectory(hal)
   add_subdirectory(firmware)
-  add_subdirectory(tests/target)
+  if(QUV_CHIP STREQUAL "stm32f405")
+    add_subdirectory(tests/target)  # the M3's test images come with its fixed-point loop (issue 7)
+  endif()
   return()
 endif()
 

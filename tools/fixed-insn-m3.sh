@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Instructions of the fixed-point scalar's operations and of one law step on a Cortex-M3, counted
 # in QEMU netduino2 (STM32F205) under -icount shift=0 (docs/fixed_point.md, "Cost on the
-# Cortex-M3"). Until the stm32f205 preset exists (issue 7 item 5) the image is compiled here, with
-# the toolchain file's Cortex-M3 flags and -O3. Needs arm-none-eabi-g++ and qemu-system-arm
+# Cortex-M3"). A bench of the scalar on its own, compiled here with the toolchain file's Cortex-M3
+# flags and -O3 (the app's Cortex-M3 images are the stm32f205 preset's: tools/insn-count.sh
+# --target stm32f205). Needs arm-none-eabi-g++ and qemu-system-arm
 # (tools/setup.sh) and the host build's generated parameter header (cmake --preset host).
 #
 #   tools/fixed-insn-m3.sh [--keep DIR]
@@ -30,7 +31,7 @@ arm-none-eabi-g++ $cpu -O3 -std=c++17 -DNDEBUG -ffunction-sections -fdata-sectio
   "$here/tools/fixed_insn/m3_bench.cpp" "$here/firmware/cortex_m/src/startup.cpp" \
   "$here/firmware/cortex_m/src/fault.cpp" "$here/firmware/cortex_m/src/runtime.cpp" \
   "$here/firmware/cortex_m/src/semihosting.cpp" \
-  -T "$here/tools/fixed_insn/stm32f205.ld" -L"$here/firmware/cortex_m" \
+  -T "$here/firmware/stm32/stm32f205.ld" -Wl,--defsym=__stack_size=16384 -L"$here/firmware/cortex_m" \
   --specs=nano.specs -nostartfiles -Wl,--gc-sections -o "$work/fixed-insn-m3.elf"
 timeout 300 qemu-system-arm -M netduino2 -nographic -monitor none -serial none \
   -semihosting-config enable=on,target=native -icount shift=0,align=off,sleep=off \

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Instructions of one full control step of the flight controller on the MCU, counted in QEMU.
 #
-#   tools/insn-count.sh [--target stm32f405] [--scalar float] [--keep DIR]
+#   tools/insn-count.sh [--target stm32f405|stm32f205] [--scalar float] [--keep DIR]
+#
+# --target stm32f205 is the Cortex-M3 (no FPU: the float law in soft float) on QEMU's netduino2.
 #
 # Flies 10 s of the helix on the host (quv-sim, thruster model, 1,001 navigation states), then
 # runs the measurement image (firmware/stm32/images/insn_bench.cpp) on those states in
@@ -16,7 +18,7 @@ target=stm32f405
 scalar=float
 keep=""
 
-usage() { echo "usage: tools/insn-count.sh [--target stm32f405] [--scalar float] [--keep DIR]" >&2; exit 2; }
+usage() { echo "usage: tools/insn-count.sh [--target stm32f405|stm32f205] [--scalar float] [--keep DIR]" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --target) target=${2:?}; shift 2 ;;
@@ -28,10 +30,12 @@ while [ $# -gt 0 ]; do
 done
 case "$target" in
   stm32f405) machine=netduinoplus2 ;;
-  *) echo "insn-count: error: unknown --target '$target' (expected stm32f405)" >&2; exit 2 ;;
+  stm32f205) machine=netduino2 ;;
+  *) echo "insn-count: error: unknown --target '$target' (expected stm32f405 or stm32f205)" >&2; exit 2 ;;
 esac
 case "$scalar" in
   float) ;;
+  fixed) echo "insn-count: error: --scalar fixed: the fixed-point loop is not instantiated in the app yet (issue 7)" >&2; exit 2 ;;
   *) echo "insn-count: error: unknown --scalar '$scalar' (expected float)" >&2; exit 2 ;;
 esac
 for tool in qemu-system-arm arm-none-eabi-g++ python3; do

@@ -6,7 +6,9 @@ add_library(quv_stm32f4_vectors OBJECT src/vectors_stm32f4.cpp)
 target_link_libraries(quv_stm32f4_vectors PUBLIC quv_cortex_m)
 
 set(QUV_CORTEX_M_LD_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../cortex_m)
-# The STM32F405's flash and the contiguous SRAM the linker script gives the images (stm32f405.ld).
+# The chip's flash and the contiguous SRAM its linker script gives the images (stm32f405.ld,
+# stm32f205.ld: the same 1 MiB and 128 KiB).
+set(QUV_CHIP_LD ${CMAKE_CURRENT_SOURCE_DIR}/${QUV_CHIP}.ld)
 set(QUV_CHIP_FLASH_BYTES 1048576)
 set(QUV_CHIP_RAM_BYTES 131072)
 find_program(QUV_PYTHON3 python3 REQUIRED)
@@ -29,21 +31,27 @@ function(quv_add_image name)
     VERBATIM)
 endfunction()
 
-quv_add_image(quv-insn-bench-netduinoplus2
-  LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32f405.ld
+quv_add_image(quv-insn-bench-${QUV_QEMU_BOARD}
+  LINKER_SCRIPT ${QUV_CHIP_LD}
   SOURCES images/insn_bench.cpp
   LIBS quv_cortex_m quv_stm32f4_vectors quv_stm32 quv_semihosting quv_fw_app)
 
-# The flight controller on QEMU's netduinoplus2: SLCAN on USART1, lockstep (tests/pil).
-quv_add_image(quv-fc-netduinoplus2
-  LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32f405.ld
+# The flight controller on QEMU's board: SLCAN on USART1, lockstep (tests/pil).
+quv_add_image(quv-fc-${QUV_QEMU_BOARD}
+  LINKER_SCRIPT ${QUV_CHIP_LD}
   SOURCES images/fc_qemu.cpp src/usart_stream.cpp
   LIBS quv_cortex_m quv_stm32f4_vectors quv_stm32 quv_fw_app quv_hal_slcan)
+
+# The board image and its flashing are the STM32F405's: the F205's clock tree (120 MHz from its
+# own PLL limits) is not written yet.
+if(NOT QUV_CHIP STREQUAL "stm32f405")
+  return()
+endif()
 
 # The flight controller on an STM32F405 board: bxCAN on CAN1, TIM3 control loop, IWDG. The one to
 # flash (the flash target below).
 quv_add_image(quv-fc-stm32f405
-  LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32f405.ld
+  LINKER_SCRIPT ${QUV_CHIP_LD}
   SOURCES images/fc_board.cpp src/clock_tree.cpp
   LIBS quv_cortex_m quv_stm32f4_vectors quv_stm32 quv_fw_app quv_hal_bxcan)
 
