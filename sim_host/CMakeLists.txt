@@ -9,6 +9,7 @@ add_library(quv_sim STATIC
   src/run_output.cpp
   src/replay.cpp
   src/csv_columns.cpp
+  src/csv_writer.cpp
   src/paper_report.cpp
   src/thrusters.cpp
   src/actuated_plant.cpp

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "quv/sim/csv_columns.hpp"
+#include "quv/sim/csv_writer.hpp"
 #include "quv/sim/rk4.hpp"
 
 namespace quv::sim {
@@ -54,16 +55,20 @@ std::vector<ReplaySample> replay_inputs(const Plant& plant, const NavState<doubl
 }
 
 std::string write_replay_csv(const std::string& path, const std::vector<ReplaySample>& samples) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return "cannot write " + path;
-  std::fprintf(f, "t,xi,eta,zeta,phi,theta,u,v,w,p,q,U1,U2,U3\n");
+  CsvWriter csv(path);
+  if (!csv.ok()) return "cannot write " + path;
+  csv.line("t,xi,eta,zeta,phi,theta,u,v,w,p,q,U1,U2,U3");
   for (const ReplaySample& s : samples) {
     const NavState<double>& n = s.nav;
-    std::fprintf(f, "%.6f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", s.t_s,
-                 n.xi, n.eta, n.zeta, n.phi, n.theta, n.u, n.v, n.w, n.p, n.q, s.U.U1, s.U.U2, s.U.U3);
+    const double v[14] = {s.t_s, n.xi, n.eta, n.zeta, n.phi, n.theta, n.u, n.v, n.w, n.p, n.q, s.U.U1, s.U.U2, s.U.U3};
+    char* out = csv.reserve(14 * (kMaxNumberChars + 1));
+    for (int i = 0; i < 14; ++i) {
+      out = put_number(out, v[i]);
+      *out++ = i < 13 ? ',' : '\n';
+    }
+    csv.commit(out);
   }
-  const bool ok = std::ferror(f) == 0;
-  return (std::fclose(f) == 0 && ok) ? "" : "error while writing " + path;
+  return csv.finish();
 }
 
 }  // namespace quv::sim

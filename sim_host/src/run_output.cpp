@@ -11,19 +11,26 @@ using nlohmann::json;
 const char* const kTrajectoryCsvHeader =
     "t,xi,eta,zeta,phi,theta,u,v,w,p,q,xi_d,eta_d,zeta_d,phi_d,theta_d,w_d,U1,U2,U3,flags";
 
-std::string write_trajectory_csv(const std::string& path, const RunResult& run) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return "cannot write " + path;
-  std::fprintf(f, "%s\n", kTrajectoryCsvHeader);
-  for (const Sample& s : run.samples) {
-    const NavState<double>& n = s.nav;
-    // %.9g keeps every figure a float or a sensor could resolve while keeping the file small.
-    std::fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u\n",
-                 s.t_s, n.xi, n.eta, n.zeta, n.phi, n.theta, n.u, n.v, n.w, n.p, n.q, s.ref.pos[0], s.ref.pos[1],
-                 s.ref.pos[2], s.phi_d, s.theta_d, s.w_d, s.U.U1, s.U.U2, s.U.U3, s.flags);
+char* put_trajectory_row(char* out, const Sample& s) {
+  const NavState<double>& n = s.nav;
+  const double v[20] = {s.t_s,        n.xi,         n.eta,        n.zeta,  n.phi,     n.theta, n.u,
+                        n.v,          n.w,          n.p,          n.q,     s.ref.pos[0], s.ref.pos[1],
+                        s.ref.pos[2], s.phi_d,      s.theta_d,    s.w_d,   s.U.U1,    s.U.U2,  s.U.U3};
+  for (double x : v) {
+    out = put_number(out, x);
+    *out++ = ',';
   }
-  const bool ok = std::ferror(f) == 0;
-  return (std::fclose(f) == 0 && ok) ? "" : "error while writing " + path;
+  out = put_count(out, s.flags);
+  *out++ = '\n';
+  return out;
+}
+
+std::string write_trajectory_csv(const std::string& path, const RunResult& run) {
+  CsvWriter csv(path);
+  if (!csv.ok()) return "cannot write " + path;
+  csv.line(kTrajectoryCsvHeader);
+  for (const Sample& s : run.samples) csv.commit(put_trajectory_row(csv.reserve(kMaxTrajectoryRowChars), s));
+  return csv.finish();
 }
 
 namespace {

@@ -278,8 +278,8 @@ TEST(WriteReplayCsv, HeaderAndOneRowPerSampleThatReadBack) {
     const ReplaySample& s = samples[k];
     const double want[14] = {s.t_s,   s.nav.xi, s.nav.eta, s.nav.zeta, s.nav.phi, s.nav.theta, s.nav.u,
                              s.nav.v, s.nav.w,  s.nav.p,   s.nav.q,    s.U.U1,    s.U.U2,      s.U.U3};
-    EXPECT_NEAR(v[0], want[0], 5e-7);  // time to the microsecond
-    for (int i = 1; i < 14; ++i) EXPECT_NEAR(v[i], want[i], 1e-11 * std::fabs(want[i])) << "row " << k << " col " << i;
+    // Shortest round-trip text: each value reads back as the same double.
+    for (int i = 0; i < 14; ++i) EXPECT_EQ(v[i], want[i]) << "row " << k << " col " << i;
   }
 }
 

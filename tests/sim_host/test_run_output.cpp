@@ -1,12 +1,15 @@
-// What a run leaves on disk: the trajectory CSV (read back by a parser written here), the summary
+// What a run leaves on disk: the trajectory CSV (read back by a parser written here, to the bit), the summary
 // JSON (every key and value of a hand-filled RunSummary), the comparison table (golden rows) and
 // write_json.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -33,6 +36,12 @@ std::vector<std::string> read_lines(const std::string& path) {
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
+}
+
+uint64_t bits_of(double x) {
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
 }
 
 std::vector<std::string> split(const std::string& line, char sep) {
@@ -81,14 +90,51 @@ TEST(TrajectoryCsv, OneRowPerSampleValuesReadBack) {
     const double want[20] = {s.t_s,      s.nav.xi,  s.nav.eta,    s.nav.zeta,   s.nav.phi,    s.nav.theta, s.nav.u,
                              s.nav.v,    s.nav.w,   s.nav.p,      s.nav.q,      s.ref.pos[0], s.ref.pos[1], s.ref.pos[2],
                              s.phi_d,    s.theta_d, s.w_d,        s.U.U1,       s.U.U2,       s.U.U3};
-    EXPECT_NEAR(std::strtod(cells[0].c_str(), nullptr), want[0], 5e-7);  // %.6f
-    for (int i = 1; i < 20; ++i) {
-      // 9 significant figures: within 5e-9 relative.
-      EXPECT_NEAR(std::strtod(cells[i].c_str(), nullptr), want[i], 5e-9 * std::fabs(want[i]))
+    for (int i = 0; i < 20; ++i) {
+      // Shortest round-trip text: the same double, not just a near one.
+      EXPECT_EQ(bits_of(std::strtod(cells[i].c_str(), nullptr)), bits_of(want[i]))
           << "row " << k << " column " << i << " '" << cells[i] << "'";
     }
     EXPECT_EQ(std::strtoul(cells[20].c_str(), nullptr, 10), s.flags) << cells[20];
   }
+}
+
+// A simulated run (every column moves, the first steps saturate U1 and set flags) read back from
+// its CSV with std::from_chars is the in-memory trajectory, bit for bit, row for row.
+TEST(TrajectoryCsv, SimulatedRunReadsBackBitForBit) {
+  RunConfig cfg;
+  cfg.scenario = ScenarioKind::Helix;
+  cfg.duration_s = 20.0;
+  cfg.dt_s = 0.01;
+  ASSERT_EQ(validate(cfg), "");
+  const RunResult run = run_closed_loop(cfg, SimParams{});
+  const std::string path = temp_path("traj_sim.csv");
+  ASSERT_EQ(write_trajectory_csv(path, run), "");
+  const std::vector<std::string> lines = read_lines(path);
+  ASSERT_EQ(lines.size(), 1 + run.samples.size());
+  int flagged = 0;
+  for (size_t k = 0; k < run.samples.size(); ++k) {
+    const Sample& s = run.samples[k];
+    const double want[20] = {s.t_s,   s.nav.xi,  s.nav.eta, s.nav.zeta, s.nav.phi,    s.nav.theta,  s.nav.u,
+                             s.nav.v, s.nav.w,   s.nav.p,   s.nav.q,    s.ref.pos[0], s.ref.pos[1], s.ref.pos[2],
+                             s.phi_d, s.theta_d, s.w_d,     s.U.U1,     s.U.U2,       s.U.U3};
+    const char* at = lines[k + 1].data();
+    const char* const end = at + lines[k + 1].size();
+    for (int i = 0; i < 20; ++i) {
+      double got = 0;
+      const auto r = std::from_chars(at, end, got);
+      ASSERT_EQ(r.ec, std::errc()) << lines[k + 1];
+      ASSERT_EQ(bits_of(got), bits_of(want[i])) << "row " << k << " column " << i;
+      ASSERT_EQ(*r.ptr, ',');
+      at = r.ptr + 1;
+    }
+    unsigned flags = 0;
+    const auto r = std::from_chars(at, end, flags);
+    ASSERT_EQ(r.ptr, end) << lines[k + 1];
+    ASSERT_EQ(flags, s.flags);
+    flagged += flags != 0;
+  }
+  EXPECT_GT(flagged, 0);  // the saturated start is in the file
 }
 
 TEST(TrajectoryCsv, EmptyRunGivesTheHeaderOnly) {

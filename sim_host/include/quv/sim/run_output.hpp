@@ -1,9 +1,11 @@
 #pragma once
 // What a run leaves on disk: the trajectory CSV and the summary JSON.
+#include <cstddef>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "quv/sim/csv_writer.hpp"
 #include "quv/sim/metrics.hpp"
 #include "quv/sim/simulation.hpp"
 
@@ -11,6 +13,13 @@ namespace quv::sim {
 
 /// Header of trajectory.csv (SI units; flags are the controller's ControlFlag bits).
 extern const char* const kTrajectoryCsvHeader;
+
+/// The most characters put_trajectory_row writes: 20 numbers, the flags, separators, newline.
+inline constexpr std::size_t kMaxTrajectoryRowChars = 20 * (kMaxNumberChars + 1) + kMaxCountChars + 1;
+
+/// One row of trajectory.csv at `out` (kMaxTrajectoryRowChars free), newline included; returns
+/// its end. Every number is written so that it reads back to the same double (csv_writer.hpp).
+char* put_trajectory_row(char* out, const Sample& s);
 
 /// Writes the log; returns "" or the problem.
 std::string write_trajectory_csv(const std::string& path, const RunResult& run);
