@@ -245,6 +245,30 @@ TEST(PlantCoriolis, EntriesMatchEq9AndEq10) {
   expect_mat_near(Plant(P, false).coriolis(nu), hand_C_RB(P, nu) + hand_C_A(P, nu), "C_RB + C_A");
 }
 
+// The derivative takes C(ν)ν without building C (coriolis_times and its two halves): it must be
+// the matrix product's very doubles, not just near them, for the runs to stay what they were.
+TEST(PlantCoriolis, ProductsWithoutTheMatricesAreTheMatrixProductsBitForBit) {
+  VehicleParams<double> P = heavy_params();
+  P.I_z = 2.2;  // distinct inertias, as above
+  P.N_rdot = -3.3;
+  const Plant plant(P, false);
+  std::mt19937_64 rng(777);
+  std::uniform_real_distribution<double> d(-3.0, 3.0);
+  for (int k = 0; k < 1000; ++k) {
+    Vec6 nu;
+    for (int i = 0; i < 6; ++i) nu(i) = k % 7 == 3 && i % 2 ? 0.0 : d(rng);  // some zero rates too
+    const Vec6 full = plant.coriolis(nu) * nu, rigid = plant.coriolis_rigid(nu) * nu,
+               added = plant.coriolis_added(nu) * nu;
+    const Vec6 full_fast = plant.coriolis_times(nu), rigid_fast = plant.coriolis_rigid_times(nu),
+               added_fast = plant.coriolis_added_times(nu);
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_EQ(full_fast(i), full(i)) << "k=" << k << " row " << i;
+      ASSERT_EQ(rigid_fast(i), rigid(i)) << "k=" << k << " row " << i;
+      ASSERT_EQ(added_fast(i), added(i)) << "k=" << k << " row " << i;
+    }
+  }
+}
+
 TEST(PlantMatrices, MassAndDampingAreEq7Eq8Eq11) {
   const VehicleParams<double> P = heavy_params();
   const Plant plant(P, false);

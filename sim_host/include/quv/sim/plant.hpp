@@ -5,6 +5,7 @@
 // (errata §0); with it the model reduces to eq. (15).
 #include <Eigen/Core>
 
+#include "quv/control/scalar_math.hpp"
 #include "quv/control/state.hpp"
 #include "quv/control/vehicle_params.hpp"
 #include "quv/sim/ocean_current.hpp"
@@ -32,6 +33,11 @@ class Plant {
   Mat6 coriolis_added(const Vec6& nu) const;       // C_A alone
   Mat6 damping() const { return damping_; }        // D, eq. (11)
   Vec6 restoring(const Vec6& eta) const;           // g(η), errata E4
+  /// coriolis(ν) ν, coriolis_rigid(ν) ν and coriolis_added(ν) ν, the same doubles without building
+  /// the matrices (what the derivative uses).
+  Vec6 coriolis_times(const Vec6& nu) const;
+  Vec6 coriolis_rigid_times(const Vec6& nu) const;
+  Vec6 coriolis_added_times(const Vec6& nu) const;
 
   /// ẋ for body forces/moments τ, in still water.
   Vec12 derivative(const Vec12& x, const Vec6& tau) const;
@@ -45,12 +51,21 @@ class Plant {
   const VehicleParams<double>& params() const { return p_; }
 
  private:
+  // The sines and cosines of φ, θ, ψ and tan θ, taken once per derivative: J1, J2 and g(η) all
+  // need them (three times the same libm calls before).
+  struct Trig {
+    sm::SinCos<double> phi, theta, psi;
+    double ttheta;
+  };
+  static Trig trig_of(const Vec6& eta);
+  Vec6 restoring(const Trig& t) const;
   // x's η and ν, with ψ = r = 0 when yaw is held; and ẋ from them and ν̇ (R: body to earth).
   void split(const Vec12& x, Vec6& eta, Vec6& nu) const;
-  Vec12 assemble(const Eigen::Matrix3d& R, const Vec6& eta, const Vec6& nu, const Vec6& nu_dot) const;
+  Vec12 assemble(const Eigen::Matrix3d& R, const Trig& t, const Vec6& nu, const Vec6& nu_dot) const;
   VehicleParams<double> p_;
   bool hold_yaw_;
   Mat6 mass_, mass_inv_, damping_;
+  Vec6 mass_inv_diag_, damping_diag_;  // the diagonals of M⁻¹ and D, for the derivative
 };
 
 /// τ = [0, 0, U1, U2, U3, 0] (eq. 13).
