@@ -5,12 +5,13 @@
 #
 #   tools/speed-vs-python.sh [--repeat N] [--python-duration S] [--sim PATH] [--python PATH]
 #
-# quv-sim is timed N times (default 5) and Python once; the figures are wall-clock seconds, the
-# median of the quv-sim runs, with the CPU seconds (user + system) beside them: on a loaded
-# machine the CPU figures are the steadier ones. --python-duration times Python on a shorter
+# quv-sim is timed N times (default 5) and Python once; quv-sim's figure is the median. The
+# speedup is of CPU seconds (user + system): both are one thread, so on an idle machine that is
+# their wall-clock time, and on a shared one (other builds running) it is what each cost, where
+# the wall clock only says how busy the machine was. The wall-clock ratio is printed above it. --python-duration times Python on a shorter
 # flight and scales it to 800 s; its cost per simulated second is constant (it does the same
 # work every step, README "Speed"), but the full flight is the default. The last line is
-#   speedup: 73x (quv-sim 0.41 s, python 30.2 s)
+#   speedup: 102x (quv-sim 0.13 s, python 13.3 s; CPU time, user + system)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 sim=$here/build/host/bin/quv-sim
@@ -62,6 +63,6 @@ printf '%s\n' "${sim_times[@]}" | awk -v pw="${py% *}" -v pc="${py#* }" -v scale
     split(scale, s, " / "); k = s[1] / s[2]
     sw = median(wall, NR); sc = median(cpu, NR)
     if (pd != d) printf "python scaled to %g s: x%g (its time per simulated second is constant)\n", d, k
-    printf "CPU: quv-sim %.3f s, python %.1f s: %.0fx\n", sc, pc * k, pc * k / sc
-    printf "speedup: %.0fx (quv-sim %.2f s, python %.1f s)\n", pw * k / sw, sw, pw * k
+    printf "wall clock: quv-sim %.3f s, python %.1f s: %.0fx\n", sw, pw * k, pw * k / sw
+    printf "speedup: %.0fx (quv-sim %.2f s, python %.1f s; CPU time, user + system)\n", pc * k / sc, sc, pc * k
   }'
