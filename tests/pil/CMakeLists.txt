@@ -16,3 +16,11 @@ foreach(run "depth;20" "helix;60")
   set_tests_properties(pil.${scenario}_${seconds}s_identical_to_host PROPERTIES
                        LABELS pil TIMEOUT 900 FIXTURES_REQUIRED stm32f405_images)
 endforeach()
+
+# The same on the compact navigation message (4 frames, scaled integers): the image's receive path
+# of fast loops, against the host's.
+add_test(NAME pil.helix_60s_compact_identical_to_host
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pil_run.sh ${CMAKE_BINARY_DIR}/bin
+                 ${QUV_STM32F405_BIN}/quv-fc-netduinoplus2.elf ${CMAKE_CURRENT_BINARY_DIR}/helix_compact helix 60 --exact)
+set_tests_properties(pil.helix_60s_compact_identical_to_host PROPERTIES
+                     LABELS pil TIMEOUT 900 FIXTURES_REQUIRED stm32f405_images ENVIRONMENT NAV_MESSAGE=compact)

@@ -6,7 +6,15 @@
 # Both bus logs go through the independent DroneCAN checker.
 #
 # usage: pil_run.sh BIN_DIR FC_IMAGE OUT_DIR SCENARIO DURATION_S (--exact | TOL_WHOLE_M TOL_AFTER_100S_M)
+# The navigation state goes in quv.NavigationState, or with NAV_MESSAGE=compact in the environment
+# in quv.CompactNavigationState.
 set -u
+nav_message=${NAV_MESSAGE:-full}
+case "$nav_message" in
+  full) nav_type=quv.NavigationState ;;
+  compact) nav_type=quv.CompactNavigationState ;;
+  *) echo "pil: NAV_MESSAGE must be full or compact, not '$nav_message'" >&2; exit 2 ;;
+esac
 B=$1; IMAGE=$2; O=$3; S=$4; D=$5; shift 5
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
@@ -42,7 +50,7 @@ fly() {
   local start end
   start=$(date +%s%N)
   "$B/quv-plant" --can "slcan:unix:$dir/bus.sock" --lockstep --start-on-arm --scenario "$S" --duration "$D" \
-    --out "$dir/run" 2>"$dir/plant.err" &
+    --nav-message "$nav_message" --out "$dir/run" 2>"$dir/plant.err" &
   local plant=$!
   "$B/quv-cmd" --can "slcan:unix:$dir/bus.sock" --timeout 60 fly --trajectory "$S" >"$dir/cmd.out" 2>&1
   local cmd_rc=$?
@@ -79,7 +87,7 @@ fi
 python=$(command -v python3)
 for log in "$O/qemu/bus.log" "$O/host/bus.log"; do
   "$python" "$top/tools/dronecan/check_candump.py" --quiet \
-    --require uavcan.equipment.esc.RawCommand,uavcan.protocol.NodeStatus,quv.NavigationState "$log" || rc=1
+    --require uavcan.equipment.esc.RawCommand,uavcan.protocol.NodeStatus,$nav_type "$log" || rc=1
 done
 [ $rc -eq 0 ] && echo "pil: passed"
 exit $rc
