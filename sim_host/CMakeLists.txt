@@ -6,6 +6,7 @@ add_library(quv_sim STATIC
   src/simulation.cpp
   src/metrics.cpp
   src/params_json.cpp
+  src/outer_law_names.cpp
   src/run_output.cpp
   src/replay.cpp
   src/csv_columns.cpp

@@ -20,6 +20,7 @@ struct CampaignOptions {
   std::string shard;      // K/N
   std::string params_file;
   std::string actuators = "thrusters";
+  std::string outer_law;  // empty: the parameter file's
   bool no_plots = false;
 };
 

@@ -13,6 +13,7 @@
 #include "plots.hpp"
 #include "quv/cli/cli_support.hpp"
 #include "quv/sim/metrics.hpp"
+#include "quv/sim/outer_law_names.hpp"
 #include "quv/sim/paper_report.hpp"
 #include "quv/sim/params_json.hpp"
 #include "quv/sim/replay.hpp"
@@ -49,6 +50,7 @@ struct CommonOptions {
   double dt_s = 0.01;
   double control_hz = 100.0;
   std::string actuators = "ideal";
+  std::string outer_law;  // empty: the parameter file's (the paper's by default)
   bool no_plots = false;
 };
 
@@ -62,6 +64,7 @@ void add_common(CLI::App* cmd, CommonOptions& o, bool with_scenario_default) {
   cmd->add_option("--params", o.params_file, "parameter file (JSON, see docs/parameters.md)");
   cmd->add_option("--actuators", o.actuators, "ideal (U acts directly, as in the paper) | thrusters (allocation, ESC, motors)")
       ->capture_default_str();
+  cmd->add_option("--outer-law", o.outer_law, "outer law: " + outer_law_names() + " (default: the parameter file's, paper)");
   cmd->add_flag("--no-plots", o.no_plots, "write the CSV and JSON only");
 }
 
@@ -78,8 +81,9 @@ std::string prepare(const CommonOptions& o, const std::string& controller, RunCo
   cfg.dt_s = o.dt_s;
   cfg.control_hz = o.control_hz;
   if (std::string err = validate(cfg); !err.empty()) return err;
-  if (!o.params_file.empty()) return load_params_file(o.params_file, params);
-  return "";
+  if (!o.params_file.empty())
+    if (std::string err = load_params_file(o.params_file, params); !err.empty()) return err;
+  return apply_outer_law_option(o.outer_law, params);
 }
 
 std::string write_text(const std::string& path, const std::string& text) {
@@ -181,6 +185,7 @@ int run(int argc, char** argv) {
   paper_cmd->add_flag("--no-plots", paper_no_plots, "write the CSV, JSON and Markdown only");
 
   auto* par_cmd = app.add_subcommand("params", "print the default parameter file");
+  auto* laws_cmd = app.add_subcommand("outer-laws", "list the outer laws --outer-law takes, one a line, the paper's first");
 
   CampaignOptions campaign_opt;
   MergeOptions merge_opt;
@@ -191,6 +196,11 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     return fail(kExitBadInput, e.what());
+  }
+
+  if (*laws_cmd) {
+    for (OuterLawKind k : kOuterLaws) std::cout << outer_law_name(k) << "\n";
+    return 0;
   }
 
   if (*par_cmd) {

@@ -1,5 +1,7 @@
 #include "quv/sim/params_json.hpp"
 
+#include "quv/sim/outer_law_names.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -149,6 +151,23 @@ std::string apply_params(const json& doc, SimParams& out) {
                                 {"max_travel_speed_m_s", &c.outer.max_travel_speed, kPositive, true}});
           }},
          {"nitsmc", nitsmc_reader},
+         {"outer_law",
+          [&](const json& lj) -> std::string {
+            if (lj.is_string() && parse_outer_law(lj.get<std::string>(), c.outer_law)) return "";
+            return "controller.outer_law must be one of " + outer_law_names() + " (a string)";
+          }},
+         {"flatness",
+          [&](const json& fj) {
+            FlatnessGains<double>& f = c.flatness;
+            return read_object(fj, "controller.flatness",
+                               {{"k_pos", &f.k_pos, kPositive},
+                                {"k_vel", &f.k_vel, kPositive},
+                                {"k_current", &f.k_current, kNonNegative},
+                                {"max_current_m_s", &f.max_current, kNonNegative},
+                                {"max_integrated_error_m", &f.max_integrated_error, kPositive},
+                                {"max_offset_rad", &f.max_offset,
+                                 Rule{[](double x) { return x > 0 && x < M_PI / 2; }, "in (0, pi/2)"}}});
+          }},
          {"bsc",
           [&](const json& bj) {
             return read_object(bj, "controller.bsc",
@@ -264,6 +283,14 @@ json params_to_json(const SimParams& p) {
               {"k3", c.outer.k3},
               {"max_travel_speed_m_s", limit_value(c.outer.max_travel_speed)}}},
             {"nitsmc", nitsmc},
+            {"outer_law", outer_law_name(c.outer_law)},
+            {"flatness",
+             {{"k_pos", c.flatness.k_pos},
+              {"k_vel", c.flatness.k_vel},
+              {"k_current", c.flatness.k_current},
+              {"max_current_m_s", c.flatness.max_current},
+              {"max_integrated_error_m", c.flatness.max_integrated_error},
+              {"max_offset_rad", c.flatness.max_offset}}},
             {"bsc", {{"c_w", p.bsc.c[0]}, {"c_p", p.bsc.c[1]}, {"c_q", p.bsc.c[2]}}},
             {"filter_tau_s", c.filter_tau_s},
             {"output_limit", limit_json(c.output_limit)},

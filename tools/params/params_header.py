@@ -19,6 +19,9 @@ VEHICLE = ["m", "W", "B", "z_B", "I_x", "I_y", "I_z", "X_udot", "Y_vdot", "Z_wdo
            "N_rdot", "X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r"]
 LIMIT = ["U1_N", "U2_Nm", "U3_Nm"]
 CHANNEL = ["beta", "a", "b", "h", "boundary"]
+FLATNESS = ["k_pos", "k_vel", "k_current", "max_current_m_s", "max_integrated_error_m", "max_offset_rad"]
+# controller.outer_law's names and their enumerators (quv/control/flat_outer_law.hpp), the paper's first.
+OUTER_LAWS = {"paper": "OuterLawKind::Paper", "flatness": "OuterLawKind::Flatness"}
 THRUSTERS = ["C_T_fwd", "C_T_rev", "C_Q", "b", "omega_max_rad_s", "tau_m_s"]
 
 
@@ -64,7 +67,11 @@ def header(doc, source):
     # "current" and "navigation" are the simulated sea's and sensors' (sim_host), nothing the vehicle is built with.
     obj(doc, "", ["plant", "controller", "actuators", "thrusters"], optional=["comment", "current", "navigation"])
     c = obj(doc["controller"], "controller", ["model", "outer", "nitsmc", "bsc", "filter_tau_s", "output_limit",
-                                               "max_attitude_rad", "min_planar_speed_m_s", "max_tilt_rad"])
+                                               "max_attitude_rad", "min_planar_speed_m_s", "max_tilt_rad",
+                                               "outer_law", "flatness"])
+    if c["outer_law"] not in OUTER_LAWS:
+        raise Bad(f"controller.outer_law must be one of {', '.join(OUTER_LAWS)}")
+    flat = obj(c["flatness"], "controller.flatness", FLATNESS)
     outer = obj(c["outer"], "controller.outer", ["k1", "k2", "k3", "max_travel_speed_m_s"])
     nitsmc = obj(c["nitsmc"], "controller.nitsmc", ["w", "p", "q"])
     channels = []
@@ -81,6 +88,7 @@ def header(doc, source):
         "#include <limits>",
         "",
         '#include "quv/control/backstepping.hpp"',
+        '#include "quv/control/flat_outer_law.hpp"',
         '#include "quv/control/nitsmc.hpp"',
         '#include "quv/control/outer_law.hpp"',
         '#include "quv/control/state.hpp"',
@@ -95,6 +103,9 @@ def header(doc, source):
         "inline constexpr OuterGains<double> kOuter{" + ", ".join(
             [num(outer, "controller.outer", k) for k in ("k1", "k2", "k3")]
             + [num(outer, "controller.outer", "max_travel_speed_m_s", nullable=True)]) + "};",
+        f"inline constexpr OuterLawKind kOuterLaw = {OUTER_LAWS[c['outer_law']]};",
+        "inline constexpr FlatnessGains<double> kFlatness{" + ", ".join(
+            num(flat, "controller.flatness", k) for k in FLATNESS) + "};",
         "inline constexpr NitsmcGains<double> kNitsmc{{" + ", ".join(channels) + "}};",
         "inline constexpr BacksteppingGains<double> kBsc{{" + ", ".join(
             num(bsc, "controller.bsc", k) for k in ("c_w", "c_p", "c_q")) + "}};",
@@ -120,6 +131,10 @@ def header(doc, source):
         'static_assert(positive_vehicle(kPlant), "plant: a mass, weight, buoyancy or inertia not positive, or a damping or added mass of the wrong sign");',
         'static_assert(positive_vehicle(kControllerModel), "controller.model: see the plant\'s rule");',
         'static_assert(kOuter.k1 > 0 && kOuter.k2 > 0 && kOuter.k3 > 0 && kOuter.max_travel_speed > 0, "controller.outer: gains positive");',
+        'static_assert(kFlatness.k_pos > 0 && kFlatness.k_vel > 0 && kFlatness.k_current >= 0 && kFlatness.max_current >= 0 &&',
+        '              kFlatness.max_integrated_error > 0 &&',
+        '              kFlatness.max_offset > 0 && kFlatness.max_offset < 1.5707963267948966,',
+        '              "controller.flatness: k_pos, k_vel positive, k_current, max_current_m_s not negative, max_integrated_error_m positive, max_offset_rad in (0, pi/2)");',
         'static_assert(valid_channel(kNitsmc.ch[0]) && valid_channel(kNitsmc.ch[1]) && valid_channel(kNitsmc.ch[2]),',
         '              "controller.nitsmc: beta, boundary > 0, h >= 0, a and b odd with 1 < a/b < 2 (eq. 26)");',
         'static_assert(kBsc.c[0] > 0 && kBsc.c[1] > 0 && kBsc.c[2] > 0, "controller.bsc: gains positive");',

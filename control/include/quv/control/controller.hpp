@@ -1,8 +1,9 @@
 #pragma once
-// One control step: reference (16) -> tracking errors (18) -> virtual controls (24) -> filtered α̇
-// -> inner loop (NITSMC or BSC) -> model inversion (28) -> per-channel output limit with
-// anti-windup. No heap, no exceptions, no I/O: the same source builds for the host and the MCU.
+// One control step: reference (16) -> tracking errors (18) -> virtual controls (24, or the
+// flatness law of docs/outer_law.md) -> filtered α̇ -> inner loop (NITSMC or BSC) -> model
+// inversion (28) -> per-channel output limit with anti-windup. No heap, no exceptions, no I/O: the same source builds for the host and the MCU.
 #include "quv/control/derivative_filter.hpp"
+#include "quv/control/flat_outer_law.hpp"
 #include "quv/control/inner_loop.hpp"
 #include "quv/control/outer_law.hpp"
 #include "quv/control/reference.hpp"
@@ -34,6 +35,9 @@ template <class T> struct ControllerConfig {
   T filter_tau_s;          // time constant of the α̇ filter
   Wrench<T> output_limit;  // |U_i| limit per channel; +inf for none
   T max_attitude;          // |φ|, |θ| of the navigation state beyond this are rejected, rad
+  // Last, so that a configuration written without them is the paper's law (zero is Paper).
+  OuterLawKind outer_law;
+  FlatnessGains<T> flatness;  // used by OuterLawKind::Flatness only
 
   template <class U> constexpr ControllerConfig<U> cast() const {
     return {model.template cast<U>(),
@@ -41,7 +45,9 @@ template <class T> struct ControllerConfig {
             {U(reference.min_planar_speed), U(reference.max_tilt)},
             U(filter_tau_s),
             {U(output_limit.U1), U(output_limit.U2), U(output_limit.U3)},
-            U(max_attitude)};
+            U(max_attitude),
+            outer_law,
+            flatness.template cast<U>()};
   }
 };
 
@@ -94,12 +100,25 @@ template <class T, class InnerLoop> class TrackingController {
     // saved: the inner loop's gains and plans are read-only.
     const typename InnerLoop::State saved_state = inner_.state();
     const DerivativeFilter<T> saved_filter[3] = {filter_[0], filter_[1], filter_[2]};
+    const FlatnessState<T> saved_flat = flat_;
     if (pending_valid_) inner_.integrate(pending_e2_, pending_dt_s_, pending_windup().side);
     // The attitude's trig once for the whole step (attitude_trig.hpp).
     const VehicleTrig<T> vt = vehicle_trig(x.phi, x.theta);
-    out.error = tracking_error(x, vt, ref, out.desired);
-    const ErrorTrig<T> et = error_trig(vt, out.desired);
-    out.alpha = virtual_control(x, vt, out.desired, et, out.error, cfg_.outer);
+    ErrorTrig<T> et;
+    if (cfg_.outer_law == OuterLawKind::Flatness) {
+      // The attitude to track is the law's command; the log and BSC's coupling terms see it.
+      const FlatCommand<T> c =
+          flat_attitude_command(cfg_.model, x, vt, ref, out.desired, flat_, cfg_.flatness, cfg_.reference.max_tilt);
+      out.desired = c.motion;
+      out.error = tracking_error(x, vt, ref, out.desired);
+      et = error_trig(vt, out.desired);
+      out.alpha = flat_virtual_control(x, vt, ref, out.desired, et, out.error, cfg_.outer);
+      update_current_estimate(flat_, vt, out.error, c.limited, dt_s, cfg_.flatness);
+    } else {
+      out.error = tracking_error(x, vt, ref, out.desired);
+      et = error_trig(vt, out.desired);
+      out.alpha = virtual_control(x, vt, out.desired, et, out.error, cfg_.outer);
+    }
 
     InnerLoopInput<T> in;  // every field is set below
     const T alpha[3] = {out.alpha.alpha_w, out.alpha.alpha_p, out.alpha.alpha_q};
@@ -117,6 +136,7 @@ template <class T, class InnerLoop> class TrackingController {
     if (!sm::isfinite(out.U_demand.U1) || !sm::isfinite(out.U_demand.U2) || !sm::isfinite(out.U_demand.U3)) {
       inner_.restore(saved_state);
       for (int i = 0; i < 3; ++i) filter_[i] = saved_filter[i];
+      flat_ = saved_flat;
       reject(out, out.flags | kCtrlNonFiniteOutput);
       return out;
     }
@@ -148,6 +168,7 @@ template <class T, class InnerLoop> class TrackingController {
   void reset() {
     inner_.reset();
     for (auto& f : filter_) f.reset();
+    flat_ = FlatnessState<T>{};
     pending_valid_ = false;
     last_step_accepted_ = false;
   }
@@ -162,6 +183,8 @@ template <class T, class InnerLoop> class TrackingController {
   }
 
   const InnerLoop& inner() const { return inner_; }
+  /// The flatness law's current estimate (zero under the paper's law).
+  const FlatnessState<T>& flatness_state() const { return flat_; }
   const ControllerConfig<T>& config() const { return cfg_; }
 
  private:
@@ -200,6 +223,7 @@ template <class T, class InnerLoop> class TrackingController {
   ControllerConfig<T> cfg_;
   InnerLoop inner_;
   DerivativeFilter<T> filter_[3];
+  FlatnessState<T> flat_{};
   T pending_e2_[3]{};
   T pending_dt_s_{0};
   SaturationSides pending_own_sides_{};

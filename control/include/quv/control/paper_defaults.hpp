@@ -23,6 +23,7 @@ constexpr VehicleParams<double> default_plant() { return params::kPlant; }
 constexpr OuterGains<double> default_outer_gains() { return params::kOuter; }
 constexpr NitsmcGains<double> default_nitsmc_gains() { return params::kNitsmc; }
 constexpr BacksteppingGains<double> default_bsc_gains() { return params::kBsc; }
+constexpr FlatnessGains<double> default_flatness_gains() { return params::kFlatness; }
 constexpr ThrusterParams<double> default_thrusters() { return params::kThrusters; }
 constexpr Wrench<double> default_actuator_limit() { return params::kActuatorLimit; }
 
@@ -34,6 +35,8 @@ constexpr ControllerConfig<double> default_controller_config() {
   c.filter_tau_s = params::kFilterTau_s;
   c.output_limit = params::kOutputLimit;
   c.max_attitude = params::kMaxAttitude_rad;  // just short of π/2, where eq. (4) and α_q's 1/cφ are singular
+  c.outer_law = params::kOuterLaw;
+  c.flatness = params::kFlatness;
   return c;
 }
 

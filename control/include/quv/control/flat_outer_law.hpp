@@ -1,0 +1,218 @@
+#pragma once
+// An outer law beyond the paper's (docs/outer_law.md): the attitude comes from the lateral force
+// balance of the vehicle instead of from the direction of the desired velocity.
+//
+// The vehicle pushes only along its thrust axis; what bends its path is the water's drag on the
+// sideslip (u, v) and, in sway, the added-mass (Munk) force of a roll rate. So to follow an
+// acceleration a_r the thrust axis must be tilted off the velocity by just the sideslip whose drag
+// gives a_r's part across the axis. The paper's law points the axis along the desired velocity and
+// lets a position error build until its feedback tilts the axis: that error is its steady error.
+// Here, with V the velocity over ground, ĉ an estimate of the current and N_x, N_y the rest of
+// the surge and sway rows of eq. (15) (Coriolis, restoring) at the reference's turn rate,
+//   a_r = a_d − k_vel (V − v_d) − k_pos (p − p_d),
+//   e1(θ)·(M_x a_r − X_u (V − ĉ)) = N_x,  e2(φ, θ)·(M_y a_r − Y_v (V − ĉ)) = N_y,
+// two equations in (θ_c, φ_c) solved in closed form (e1 depends on θ only). The attitude then
+// tracks (φ_c, θ_c) with the paper's gains k2, k3 and the reference's Euler rates as feed-forward,
+// and α_w is the paper's. With the attitude on its command, the position error across the axis
+// obeys ë = −k_vel ė − k_pos e + d (c − ĉ), d = −X_u/M_x or −Y_v/M_y, and ĉ̇ = k_current e: a
+// third-order loop, stable for k_vel k_pos > d k_current.
+#include "quv/control/attitude_trig.hpp"
+#include "quv/control/outer_law.hpp"
+#include "quv/control/reference.hpp"
+#include "quv/control/scalar_math.hpp"
+#include "quv/control/state.hpp"
+#include "quv/control/vehicle_params.hpp"
+
+namespace quv {
+
+/// Which outer law gives the virtual controls. The paper's stays the default.
+enum class OuterLawKind : unsigned char { Paper = 0, Flatness = 1 };
+
+/// Every law, the paper's first (quv-sim outer-laws lists them in this order).
+inline constexpr OuterLawKind kOuterLaws[] = {OuterLawKind::Paper, OuterLawKind::Flatness};
+
+constexpr const char* outer_law_name(OuterLawKind k) {
+  return k == OuterLawKind::Flatness ? "flatness" : "paper";
+}
+
+template <class T> struct FlatnessGains {
+  T k_pos;        // position-error gain, 1/s² (the lateral loop's ω_n²)
+  T k_vel;        // velocity-error gain, 1/s (its 2 ζ ω_n)
+  T k_current;    // rate of the current estimate per metre of error, 1/s²; 0 switches it off
+  T max_current;  // |ĉ| per earth axis, m/s (anti-windup)
+  T max_integrated_error;  // the error the estimate integrates is clamped to ± this, m: the first
+                           // approach's metres of error are not a current
+  T max_offset;   // |θ_c − θ_d| and |φ_c − φ_d| at most this, rad: large errors saturate here
+
+  template <class U> constexpr FlatnessGains<U> cast() const {
+    return {U(k_pos), U(k_vel), U(k_current), U(max_current), U(max_integrated_error), U(max_offset)};
+  }
+};
+
+/// What the flatness law carries from step to step: the current estimate, earth frame, m/s.
+template <class T> struct FlatnessState {
+  T current[3];
+};
+
+/// The attitude the law asks for, as a DesiredMotion (w_d, flags and Euler rates the reference's),
+/// and whether the offset limit cut it.
+template <class T> struct FlatCommand {
+  DesiredMotion<T> motion;
+  bool limited;
+};
+
+namespace flat_detail {
+/// asin(x) for |x| < 1 through atan2 and sqrt, which every scalar of sm:: has.
+template <class T> T asin_small(T x) { return sm::atan2(x, sm::sqrt(T(1) - x * x)); }
+// The lateral terms are a small correction: their sideslip stays below 30° of the force vector.
+template <class T> T sideslip_ratio(T n, T r) { return sm::clamp(n / r, T(-0.5), T(0.5)); }
+}  // namespace flat_detail
+
+/// Earth-frame velocity over ground, J1(φ, θ, 0) (u, v, w).
+template <class T> void earth_velocity(const NavState<T>& x, const VehicleTrig<T>& v, T (&V)[3]) {
+  V[0] = v.ctheta * x.u + v.sphi * v.stheta * x.v + v.cphi * v.stheta * x.w;
+  V[1] = v.cphi * x.v - v.sphi * x.w;
+  V[2] = -v.stheta * x.u + v.ctheta * v.sphi * x.v + v.ctheta * v.cphi * x.w;
+}
+
+namespace flat_detail {
+/// The surge and sway rows' masses and drags, and the rest of those rows (N_x, N_y).
+template <class T> struct LateralRows {
+  T Mx, My, X_u, Y_v, Nx, Ny;
+};
+
+/// The (θ, φ) for which e1(θ)·(M_x a − X_u w) = N_x and e2(φ, θ)·(M_y a − Y_v w) = N_y, with a the
+/// wanted acceleration and w the velocity through the water, earth frame. Each equation has two
+/// roots π apart: the one whose thrust axis is nearer the hint's. False when a force is too small
+/// to give a direction.
+template <class T>
+bool solve_attitude(const LateralRows<T>& r, const T (&a)[3], const T (&w)[3], T s_hint_theta, T c_hint_theta,
+                    T s_hint_phi, T c_hint_phi, T& theta, T& phi) {
+  T A[3], B[3];
+  for (int i = 0; i < 3; ++i) {
+    A[i] = r.Mx * a[i] - r.X_u * w[i];
+    B[i] = r.My * a[i] - r.Y_v * w[i];
+  }
+  const T sA = A[0] * s_hint_theta + A[2] * c_hint_theta < T(0) ? T(-1) : T(1);
+  const T rA = sm::sqrt(A[0] * A[0] + A[2] * A[2]);
+  if (!(rA > T(1e-6))) return false;
+  theta = sm::atan2(sA * A[0], sA * A[2]) - asin_small(sideslip_ratio(sA * r.Nx, rA));
+  // e2(φ, θ)·B = sφ ρ + cφ B_η with ρ = sθ B_ξ + cθ B_ζ.
+  const sm::SinCos<T> t = sm::sincos(theta);
+  const T rho_raw = t.s * B[0] + t.c * B[2];
+  const T sB = rho_raw * c_hint_phi - B[1] * s_hint_phi < T(0) ? T(-1) : T(1);
+  const T rho = sB * rho_raw, Beta = sB * B[1];
+  const T rB = sm::sqrt(rho * rho + Beta * Beta);
+  if (!(rB > T(1e-6))) return false;
+  phi = asin_small(sideslip_ratio(sB * r.Ny, rB)) - sm::atan2(Beta, rho);
+  return true;
+}
+
+/// x clamped to centre ± half_width; `cut` is set when that changed it.
+template <class T> T clamp_around(T x, T centre, T half_width, bool& cut) {
+  const T y = sm::clamp(x, centre - half_width, centre + half_width);
+  if (y != x) cut = true;
+  return y;
+}
+}  // namespace flat_detail
+
+/// The commanded attitude of the header's balance, in two solves: the feed-forward attitude f that
+/// flies the reference (a_d, v_d) in the estimated current, then the command with the feedback,
+/// held within f ± max_offset (so that large errors saturate, while a strong current may still tilt
+/// the axis as far as it must) and within ±max_tilt. Hover (the depth steps between their moves)
+/// and a force too small to give a direction keep the reference's attitude.
+template <class T>
+FlatCommand<T> flat_attitude_command(const VehicleParams<T>& vp, const NavState<T>& x, const VehicleTrig<T>& vt,
+                                     const TrajectoryPoint<T>& ref, const DesiredMotion<T>& d,
+                                     const FlatnessState<T>& s, const FlatnessGains<T>& g, T max_tilt) {
+  FlatCommand<T> out{d, false};
+  if (d.flags & kRefHover) return out;
+  // The rest of the surge and sway rows at the reference's turn rate: feed-forward only, so that
+  // the command does not feed back the inner loop's rate transients (docs/outer_law.md).
+  flat_detail::LateralRows<T> rows;
+  rows.Mx = vp.m - vp.X_udot;
+  rows.My = vp.m - vp.Y_vdot;
+  rows.X_u = vp.X_u;
+  rows.Y_v = vp.Y_v;
+  const T Mz = vp.m - vp.Z_wdot;
+  const T BmW = vp.B - vp.W;
+  const T q_ff = d.theta_d_dot / vt.cphi;
+  const T p_ff = d.phi_d_dot - q_ff * vt.sphi * vt.ttheta;
+  const T wx = d.phi_d_dot, wy = q_ff * vt.cphi * vt.cphi, wz = -q_ff * vt.sphi * vt.cphi;
+  rows.Nx = rows.Mx * (wy * x.w - wz * x.v) - Mz * q_ff * x.w - vt.stheta * BmW;
+  rows.Ny = rows.My * (wz * x.u - wx * x.w) + Mz * p_ff * x.w + vt.ctheta * vt.sphi * BmW;
+
+  T V[3];
+  earth_velocity(x, vt, V);
+  const T e[3] = {x.xi - ref.pos[0], x.eta - ref.pos[1], x.zeta - ref.pos[2]};
+  T a_ff[3], w_ff[3], a_r[3], w[3];
+  for (int i = 0; i < 3; ++i) {
+    a_ff[i] = ref.acc[i];
+    w_ff[i] = ref.vel[i] - s.current[i];
+    a_r[i] = ref.acc[i] - g.k_vel * (V[i] - ref.vel[i]) - g.k_pos * e[i];
+    w[i] = V[i] - s.current[i];
+  }
+  T theta_f, phi_f;
+  if (!flat_detail::solve_attitude(rows, a_ff, w_ff, d.stheta_d, d.ctheta_d, d.sphi_d, d.cphi_d, theta_f, phi_f))
+    return out;
+  bool tilt_cut = false;
+  theta_f = flat_detail::clamp_around(theta_f, T(0), max_tilt, tilt_cut);
+  phi_f = flat_detail::clamp_around(phi_f, T(0), max_tilt, tilt_cut);
+  const sm::SinCos<T> tf = sm::sincos(theta_f), ff = sm::sincos(phi_f);
+  T theta_c, phi_c;
+  if (!flat_detail::solve_attitude(rows, a_r, w, tf.s, tf.c, ff.s, ff.c, theta_c, phi_c)) {
+    theta_c = theta_f;
+    phi_c = phi_f;
+  }
+  theta_c = flat_detail::clamp_around(theta_c, theta_f, g.max_offset, out.limited);
+  phi_c = flat_detail::clamp_around(phi_c, phi_f, g.max_offset, out.limited);
+  theta_c = flat_detail::clamp_around(theta_c, T(0), max_tilt, out.limited);
+  phi_c = flat_detail::clamp_around(phi_c, T(0), max_tilt, out.limited);
+  const sm::SinCos<T> tc = sm::sincos(theta_c), fc = sm::sincos(phi_c);
+
+  DesiredMotion<T>& m = out.motion;
+  m.theta_d = theta_c;
+  m.phi_d = phi_c;
+  m.stheta_d = tc.s;
+  m.ctheta_d = tc.c;
+  m.ttheta_d = tc.s / tc.c;
+  m.sphi_d = fc.s;
+  m.cphi_d = fc.c;
+  // The reference's Euler rates stay the feed-forward; the body rates are those of the command.
+  m.q_d = m.theta_d_dot / m.cphi_d;
+  m.p_d = m.phi_d_dot - m.q_d * m.sphi_d * m.ttheta_d;
+  return out;
+}
+
+/// The virtual controls for a commanded attitude c: φ̇ = φ̇_d − k2 sin(φ − φ_c),
+/// θ̇ = θ̇_d − k3 sin(θ − θ_c) through eq. (5), and the paper's α_w = n·v_d − k1 ζ^B.
+/// `e` holds the position error in the body frame and the attitude error to the command.
+template <class T>
+VirtualControl<T> flat_virtual_control(const NavState<T>& x, const VehicleTrig<T>& v, const TrajectoryPoint<T>& ref,
+                                       const DesiredMotion<T>& c, const ErrorTrig<T>& et, const TrackingError<T>& e,
+                                       const OuterGains<T>& g) {
+  const T n_dot_vd = v.cphi * v.stheta * ref.vel[0] - v.sphi * ref.vel[1] + v.cphi * v.ctheta * ref.vel[2];
+  VirtualControl<T> a;
+  a.alpha_w = sm::clamp(n_dot_vd - g.k1 * e.zeta_b, -g.max_travel_speed, g.max_travel_speed);
+  a.alpha_p = c.phi_d_dot - x.q * v.sphi * v.ttheta - g.k2 * et.sphi_e;
+  a.alpha_q = (c.theta_d_dot - g.k3 * et.stheta_e) / v.cphi;
+  return a;
+}
+
+/// ĉ += k_current sat(e_⊥) dt per earth axis, within ±max_current. e_⊥ is the position error
+/// across the thrust axis, J1 (ξ^B, η^B, 0): the error along it is α_w's (k1), and a current
+/// along the axis does not enter the lateral balance. Clamped to ±max_integrated_error, and
+/// frozen while the offset limit holds the command (the error then says nothing of a current).
+template <class T>
+void update_current_estimate(FlatnessState<T>& s, const VehicleTrig<T>& v, const TrackingError<T>& eb, bool limited,
+                             T dt_s, const FlatnessGains<T>& g) {
+  if (limited) return;
+  const T e[3] = {v.ctheta * eb.xi_b + v.sphi * v.stheta * eb.eta_b, v.cphi * eb.eta_b,
+                  -v.stheta * eb.xi_b + v.ctheta * v.sphi * eb.eta_b};
+  for (int i = 0; i < 3; ++i)
+    s.current[i] = sm::clamp(
+        s.current[i] + g.k_current * sm::clamp(e[i], -g.max_integrated_error, g.max_integrated_error) * dt_s,
+        -g.max_current, g.max_current);
+}
+
+}  // namespace quv
