@@ -105,15 +105,20 @@ template <class T, class InnerLoop> class TrackingController {
     // The attitude's trig once for the whole step (attitude_trig.hpp).
     const VehicleTrig<T> vt = vehicle_trig(x.phi, x.theta);
     ErrorTrig<T> et;
+    const T filter_gain = DerivativeFilter<T>::gain(dt_s, cfg_.filter_tau_s);
     if (cfg_.outer_law == OuterLawKind::Flatness) {
       // The attitude to track is the law's command; the log and BSC's coupling terms see it.
-      const FlatCommand<T> c =
-          flat_attitude_command(cfg_.model, x, vt, ref, out.desired, flat_, cfg_.flatness, cfg_.reference.max_tilt);
-      out.desired = c.motion;
+      FlatAngles<T> c =
+          flat_attitude_angles(cfg_.model, x, vt, ref, out.desired, flat_, cfg_.flatness, cfg_.reference.max_tilt);
+      if (c.solved) {
+        smooth_attitude(flat_, c.theta, c.phi, filter_gain);
+        out.desired = flat_motion(out.desired, c.theta, c.phi);
+      } else {
+        flat_.smooth_primed = false;
+      }
       out.error = tracking_error(x, vt, ref, out.desired);
       et = error_trig(vt, out.desired);
       out.alpha = flat_virtual_control(x, vt, ref, out.desired, et, out.error, cfg_.outer);
-      update_current_estimate(flat_, vt, out.error, c.limited, dt_s, cfg_.flatness);
     } else {
       out.error = tracking_error(x, vt, ref, out.desired);
       et = error_trig(vt, out.desired);
@@ -123,7 +128,6 @@ template <class T, class InnerLoop> class TrackingController {
     InnerLoopInput<T> in;  // every field is set below
     const T alpha[3] = {out.alpha.alpha_w, out.alpha.alpha_p, out.alpha.alpha_q};
     const T rate[3] = {x.w, x.p, x.q};
-    const T filter_gain = DerivativeFilter<T>::gain(dt_s, cfg_.filter_tau_s);
     for (int i = 0; i < 3; ++i) {
       in.e2[i] = rate[i] - alpha[i];
       in.alpha_dot[i] = out.alpha_dot[i] = filter_[i].update_with_gain(alpha[i], dt_s, filter_gain);
@@ -146,6 +150,8 @@ template <class T, class InnerLoop> class TrackingController {
     if (out.U.U2 != out.U_demand.U2) out.flags |= kCtrlLimitedU2;
     if (out.U.U3 != out.U_demand.U3) out.flags |= kCtrlLimitedU3;
 
+    // The observer learns from the thrust this step applies.
+    if (cfg_.outer_law == OuterLawKind::Flatness) update_current_estimate(flat_, cfg_.model, x, vt, out.U.U1, dt_s, cfg_.flatness);
     for (int i = 0; i < 3; ++i) pending_e2_[i] = in.e2[i];
     pending_dt_s_ = dt_s;
     pending_own_sides_ = {clamp_side(out.U_demand.U1, out.U.U1), clamp_side(out.U_demand.U2, out.U.U2),
@@ -183,7 +189,7 @@ template <class T, class InnerLoop> class TrackingController {
   }
 
   const InnerLoop& inner() const { return inner_; }
-  /// The flatness law's current estimate (zero under the paper's law).
+  /// The flatness law's state: its current estimate (zero under the paper's law).
   const FlatnessState<T>& flatness_state() const { return flat_; }
   const ControllerConfig<T>& config() const { return cfg_; }
 

@@ -7,15 +7,16 @@
 // acceleration a_r the thrust axis must be tilted off the velocity by just the sideslip whose drag
 // gives a_r's part across the axis. The paper's law points the axis along the desired velocity and
 // lets a position error build until its feedback tilts the axis: that error is its steady error.
-// Here, with V the velocity over ground, ĉ an estimate of the current and N_x, N_y the rest of
-// the surge and sway rows of eq. (15) (Coriolis, restoring) at the reference's turn rate,
+// Here, with V the velocity over ground, ĉ the estimated current and N_x, N_y the rest of the surge
+// and sway rows of eq. (15) (Coriolis, restoring) at the reference's turn rate,
 //   a_r = a_d − k_vel (V − v_d) − k_pos (p − p_d),
 //   e1(θ)·(M_x a_r − X_u (V − ĉ)) = N_x,  e2(φ, θ)·(M_y a_r − Y_v (V − ĉ)) = N_y,
 // two equations in (θ_c, φ_c) solved in closed form (e1 depends on θ only). The attitude then
 // tracks (φ_c, θ_c) with the paper's gains k2, k3 and the reference's Euler rates as feed-forward,
 // and α_w is the paper's. With the attitude on its command, the position error across the axis
-// obeys ë = −k_vel ė − k_pos e + d (c − ĉ), d = −X_u/M_x or −Y_v/M_y, and ĉ̇ = k_current e: a
-// third-order loop, stable for k_vel k_pos > d k_current.
+// obeys ë = −k_vel ė − k_pos e + d (c − ĉ), d = −X_u/M_x or −Y_v/M_y, with c the current and ĉ
+// its estimate by a disturbance observer on the same rows (update_current_estimate), which
+// converges on its own, whatever e does.
 #include "quv/control/attitude_trig.hpp"
 #include "quv/control/outer_law.hpp"
 #include "quv/control/reference.hpp"
@@ -38,20 +39,35 @@ constexpr const char* outer_law_name(OuterLawKind k) {
 template <class T> struct FlatnessGains {
   T k_pos;        // position-error gain, 1/s² (the lateral loop's ω_n²)
   T k_vel;        // velocity-error gain, 1/s (its 2 ζ ω_n)
-  T k_current;    // rate of the current estimate per metre of error, 1/s²; 0 switches it off
-  T max_current;  // |ĉ| per earth axis, m/s (anti-windup)
-  T max_integrated_error;  // the error the estimate integrates is clamped to ± this, m: the first
-                           // approach's metres of error are not a current
+  T observer_rate;  // ω of the current observer (both poles at −ω), rad/s; 0 switches it off
+  // The estimated force along each body axis is held within the drag of this current…
+  T max_current;       // m/s (and so is each earth component of the current estimate)
+  // …and moves at most as fast as that of a current changing at this rate: the start's transients
+  // are no disturbance, and one that swings the commanded attitude must do so gently. m/s².
+  T max_current_rate;
   T max_offset;   // |θ_c − θ_d| and |φ_c − φ_d| at most this, rad: large errors saturate here
 
   template <class U> constexpr FlatnessGains<U> cast() const {
-    return {U(k_pos), U(k_vel), U(k_current), U(max_current), U(max_integrated_error), U(max_offset)};
+    return {U(k_pos), U(k_vel), U(observer_rate), U(max_current), U(max_current_rate), U(max_offset)};
   }
 };
 
-/// What the flatness law carries from step to step: the current estimate, earth frame, m/s.
+/// What the flatness law carries from step to step: the current observer's (update_current_estimate)
+/// and the command after its low-pass (smooth_attitude).
 template <class T> struct FlatnessState {
-  T current[3];
+  T nu_hat[3];          // the observer's u, v, w, m/s
+  T force[3];           // its force the model lacks, body frame, N
+  T current[3];         // the horizontal current in it, earth frame, m/s (ζ: 0)
+  T vertical_force;     // and the vertical force (B − W the model lacks), N
+  T theta_smooth, phi_smooth;
+  bool smooth_primed;
+};
+
+/// The commanded attitude, rad, and whether the offset limit cut it. Not `solved`: hover, or a
+/// force too small to give a direction; the reference's attitude stands.
+template <class T> struct FlatAngles {
+  T theta, phi;
+  bool limited, solved;
 };
 
 /// The attitude the law asks for, as a DesiredMotion (w_d, flags and Euler rates the reference's),
@@ -78,10 +94,11 @@ template <class T> void earth_velocity(const NavState<T>& x, const VehicleTrig<T
 namespace flat_detail {
 /// The surge and sway rows' masses and drags, and the rest of those rows (N_x, N_y).
 template <class T> struct LateralRows {
-  T Mx, My, X_u, Y_v, Nx, Ny;
+  T Mx, My, X_u, Y_v, Nx, Ny, BmW;
 };
 
-/// The (θ, φ) for which e1(θ)·(M_x a − X_u w) = N_x and e2(φ, θ)·(M_y a − Y_v w) = N_y, with a the
+/// The (θ, φ) for which e1(θ)·(M_x a − X_u w − b) = N_x and e2(φ, θ)·(M_y a − Y_v w − b) = N_y, with
+/// b = (0, 0, B − W) the net buoyancy and a the
 /// wanted acceleration and w the velocity through the water, earth frame. Each equation has two
 /// roots π apart: the one whose thrust axis is nearer the hint's. False when a force is too small
 /// to give a direction.
@@ -93,6 +110,8 @@ bool solve_attitude(const LateralRows<T>& r, const T (&a)[3], const T (&w)[3], T
     A[i] = r.Mx * a[i] - r.X_u * w[i];
     B[i] = r.My * a[i] - r.Y_v * w[i];
   }
+  A[2] -= r.BmW;
+  B[2] -= r.BmW;
   const T sA = A[0] * s_hint_theta + A[2] * c_hint_theta < T(0) ? T(-1) : T(1);
   const T rA = sm::sqrt(A[0] * A[0] + A[2] * A[2]);
   if (!(rA > T(1e-6))) return false;
@@ -122,10 +141,10 @@ template <class T> T clamp_around(T x, T centre, T half_width, bool& cut) {
 /// the axis as far as it must) and within ±max_tilt. Hover (the depth steps between their moves)
 /// and a force too small to give a direction keep the reference's attitude.
 template <class T>
-FlatCommand<T> flat_attitude_command(const VehicleParams<T>& vp, const NavState<T>& x, const VehicleTrig<T>& vt,
-                                     const TrajectoryPoint<T>& ref, const DesiredMotion<T>& d,
-                                     const FlatnessState<T>& s, const FlatnessGains<T>& g, T max_tilt) {
-  FlatCommand<T> out{d, false};
+FlatAngles<T> flat_attitude_angles(const VehicleParams<T>& vp, const NavState<T>& x, const VehicleTrig<T>& vt,
+                                   const TrajectoryPoint<T>& ref, const DesiredMotion<T>& d,
+                                   const FlatnessState<T>& s, const FlatnessGains<T>& g, T max_tilt) {
+  FlatAngles<T> out{d.theta_d, d.phi_d, false, false};
   if (d.flags & kRefHover) return out;
   // The rest of the surge and sway rows at the reference's turn rate: feed-forward only, so that
   // the command does not feed back the inner loop's rate transients (docs/outer_law.md).
@@ -135,12 +154,17 @@ FlatCommand<T> flat_attitude_command(const VehicleParams<T>& vp, const NavState<
   rows.X_u = vp.X_u;
   rows.Y_v = vp.Y_v;
   const T Mz = vp.m - vp.Z_wdot;
-  const T BmW = vp.B - vp.W;
   const T q_ff = d.theta_d_dot / vt.cphi;
   const T p_ff = d.phi_d_dot - q_ff * vt.sphi * vt.ttheta;
   const T wx = d.phi_d_dot, wy = q_ff * vt.cphi * vt.cphi, wz = -q_ff * vt.sphi * vt.cphi;
-  rows.Nx = rows.Mx * (wy * x.w - wz * x.v) - Mz * q_ff * x.w - vt.stheta * BmW;
-  rows.Ny = rows.My * (wz * x.u - wx * x.w) + Mz * p_ff * x.w + vt.ctheta * vt.sphi * BmW;
+  rows.Nx = rows.Mx * (wy * x.w - wz * x.v) - Mz * q_ff * x.w;
+  rows.Ny = rows.My * (wz * x.u - wx * x.w) + Mz * p_ff * x.w;
+  // The net buoyancy is a vertical force, so it joins the force vectors (in the earth frame, where
+  // it is one number) rather than N, which would hold it at the present attitude: at low speed its
+  // part across the axis changes with the tilt faster than the drag's does. It is the observer's,
+  // not the model's B − W: across the axis the drag can give only a few newtons at these speeds,
+  // and the model's 2 % of weight (6 N) taken on trust already tilts the axis over.
+  rows.BmW = s.vertical_force;
 
   T V[3];
   earth_velocity(x, vt, V);
@@ -166,11 +190,16 @@ FlatCommand<T> flat_attitude_command(const VehicleParams<T>& vp, const NavState<
   }
   theta_c = flat_detail::clamp_around(theta_c, theta_f, g.max_offset, out.limited);
   phi_c = flat_detail::clamp_around(phi_c, phi_f, g.max_offset, out.limited);
-  theta_c = flat_detail::clamp_around(theta_c, T(0), max_tilt, out.limited);
-  phi_c = flat_detail::clamp_around(phi_c, T(0), max_tilt, out.limited);
-  const sm::SinCos<T> tc = sm::sincos(theta_c), fc = sm::sincos(phi_c);
+  out.theta = flat_detail::clamp_around(theta_c, T(0), max_tilt, out.limited);
+  out.phi = flat_detail::clamp_around(phi_c, T(0), max_tilt, out.limited);
+  out.solved = true;
+  return out;
+}
 
-  DesiredMotion<T>& m = out.motion;
+/// The reference's motion with the attitude (θ_c, φ_c) in place of its own.
+template <class T> DesiredMotion<T> flat_motion(const DesiredMotion<T>& d, T theta_c, T phi_c) {
+  const sm::SinCos<T> tc = sm::sincos(theta_c), fc = sm::sincos(phi_c);
+  DesiredMotion<T> m = d;
   m.theta_d = theta_c;
   m.phi_d = phi_c;
   m.stheta_d = tc.s;
@@ -181,7 +210,32 @@ FlatCommand<T> flat_attitude_command(const VehicleParams<T>& vp, const NavState<
   // The reference's Euler rates stay the feed-forward; the body rates are those of the command.
   m.q_d = m.theta_d_dot / m.cphi_d;
   m.p_d = m.phi_d_dot - m.q_d * m.sphi_d * m.ttheta_d;
-  return out;
+  return m;
+}
+
+/// flat_attitude_angles as a DesiredMotion, unsmoothed.
+template <class T>
+FlatCommand<T> flat_attitude_command(const VehicleParams<T>& vp, const NavState<T>& x, const VehicleTrig<T>& vt,
+                                     const TrajectoryPoint<T>& ref, const DesiredMotion<T>& d,
+                                     const FlatnessState<T>& s, const FlatnessGains<T>& g, T max_tilt) {
+  const FlatAngles<T> a = flat_attitude_angles(vp, x, vt, ref, d, s, g, max_tilt);
+  return {a.solved ? flat_motion(d, a.theta, a.phi) : d, a.limited};
+}
+
+/// A first-order low-pass on the command (gain 1 − exp(−dt/τ), the α̇ filter's). The command reads
+/// the measured velocity, which carries the inner loop's period-two limit cycle; passed on, that
+/// ripple feeds the pitch channel's own cycle (mean |ΔU3| +17 % on the aggressive curve without
+/// it). τ = 0.05 s is nothing to the lateral loop (0.3 rad/s). The first call passes the command.
+template <class T> void smooth_attitude(FlatnessState<T>& s, T& theta, T& phi, T gain) {
+  if (!s.smooth_primed) {
+    s.theta_smooth = theta;
+    s.phi_smooth = phi;
+    s.smooth_primed = true;
+  }
+  s.theta_smooth += gain * (theta - s.theta_smooth);
+  s.phi_smooth += gain * (phi - s.phi_smooth);
+  theta = s.theta_smooth;
+  phi = s.phi_smooth;
 }
 
 /// The virtual controls for a commanded attitude c: φ̇ = φ̇_d − k2 sin(φ − φ_c),
@@ -199,20 +253,64 @@ VirtualControl<T> flat_virtual_control(const NavState<T>& x, const VehicleTrig<T
   return a;
 }
 
-/// ĉ += k_current sat(e_⊥) dt per earth axis, within ±max_current. e_⊥ is the position error
-/// across the thrust axis, J1 (ξ^B, η^B, 0): the error along it is α_w's (k1), and a current
-/// along the axis does not enter the lateral balance. Clamped to ±max_integrated_error, and
-/// frozen while the offset limit holds the command (the error then says nothing of a current).
+/// The current estimate: a disturbance observer on the surge, sway and heave rows of eq. (15),
+///   M_x u̇ = X_u u − M_z q w + F_x,  M_y v̇ = Y_v v + M_z p w + F_y,
+///   M_z ẇ = U1 + Z_w w + M_x q u − M_y p v + F_z,
+/// with F what those rows lack, body frame: the restoring force too. ν̂ integrates the rows plus 2ω (ν − ν̂) and F̂
+/// integrates ω² M (ν − ν̂): with a constant F the error e = ν − ν̂ obeys ë + 2ω ė + ω² e = 0, both
+/// poles at −ω. F̂ is then split into what the balance can use: a horizontal current c (its drag,
+/// D J1ᵀ c with D = −diag(X_u, Y_v, Z_w)) and a vertical force F_v (the net buoyancy B − W,
+/// J1ᵀ (0, 0, F_v)): three equations, three unknowns. A wrong weight taken for a current would tilt
+/// the axis ever further into it. ω = 0 switches the observer off. `U1` is the thrust applied.
 template <class T>
-void update_current_estimate(FlatnessState<T>& s, const VehicleTrig<T>& v, const TrackingError<T>& eb, bool limited,
-                             T dt_s, const FlatnessGains<T>& g) {
-  if (limited) return;
-  const T e[3] = {v.ctheta * eb.xi_b + v.sphi * v.stheta * eb.eta_b, v.cphi * eb.eta_b,
-                  -v.stheta * eb.xi_b + v.ctheta * v.sphi * eb.eta_b};
-  for (int i = 0; i < 3; ++i)
-    s.current[i] = sm::clamp(
-        s.current[i] + g.k_current * sm::clamp(e[i], -g.max_integrated_error, g.max_integrated_error) * dt_s,
-        -g.max_current, g.max_current);
+void update_current_estimate(FlatnessState<T>& s, const VehicleParams<T>& vp, const NavState<T>& x,
+                             const VehicleTrig<T>& vt, T U1, T dt_s, const FlatnessGains<T>& g) {
+  if (!(g.observer_rate > T(0))) return;
+  const T Mx = vp.m - vp.X_udot, My = vp.m - vp.Y_vdot, Mz = vp.m - vp.Z_wdot;
+  // No restoring force in the rows: the split below finds the net buoyancy itself (the model's
+  // B − W is not trusted, see flat_attitude_angles).
+  const T accel[3] = {(vp.X_u * x.u - Mz * x.q * x.w + s.force[0]) / Mx,
+                      (vp.Y_v * x.v + Mz * x.p * x.w + s.force[1]) / My,
+                      (U1 + vp.Z_w * x.w + Mx * x.q * x.u - My * x.p * x.v + s.force[2]) / Mz};
+  const T nu[3] = {x.u, x.v, x.w};
+  const T M[3] = {Mx, My, Mz};
+  const T D[3] = {-vp.X_u, -vp.Y_v, -vp.Z_w};
+  const T w = g.observer_rate;
+  for (int i = 0; i < 3; ++i) {
+    const T e = nu[i] - s.nu_hat[i];
+    s.nu_hat[i] += dt_s * (accel[i] + T(2) * w * e);
+    // The limits are given as a current: the force its drag makes along each axis.
+    const T f_max = D[i] * g.max_current, f_step = D[i] * g.max_current_rate * dt_s;
+    s.force[i] = sm::clamp(s.force[i] + sm::clamp(dt_s * w * w * M[i] * e, -f_step, f_step), -f_max, f_max);
+  }
+  // F̂ = c_ξ D r1 + c_η D r2 + F_v r3, with r1, r2, r3 the rows of J1 (earth axes in body
+  // components); Cramer's rule.
+  const T r1[3] = {vt.ctheta, vt.sphi * vt.stheta, vt.cphi * vt.stheta};
+  const T r2[3] = {T(0), vt.cphi, -vt.sphi};
+  const T r3[3] = {-vt.stheta, vt.ctheta * vt.sphi, vt.ctheta * vt.cphi};
+  T a[3][3];
+  for (int i = 0; i < 3; ++i) {
+    a[i][0] = D[i] * r1[i];
+    a[i][1] = D[i] * r2[i];
+    a[i][2] = r3[i];
+  }
+  const auto det3 = [](const T (&m)[3][3]) {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  };
+  const T det = det3(a);
+  if (!(sm::abs(det) > T(1e-6) * D[0] * D[1])) return;  // the axis near horizontal: keep the last split
+  T sol[3];
+  for (int j = 0; j < 3; ++j) {
+    T m[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) m[i][k] = k == j ? s.force[i] : a[i][k];
+    sol[j] = det3(m) / det;
+  }
+  s.current[0] = sm::clamp(sol[0], -g.max_current, g.max_current);
+  s.current[1] = sm::clamp(sol[1], -g.max_current, g.max_current);
+  s.current[2] = T(0);
+  s.vertical_force = sol[2];
 }
 
 }  // namespace quv
