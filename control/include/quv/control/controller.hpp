@@ -150,8 +150,7 @@ template <class T, class InnerLoop> class TrackingController {
     if (out.U.U2 != out.U_demand.U2) out.flags |= kCtrlLimitedU2;
     if (out.U.U3 != out.U_demand.U3) out.flags |= kCtrlLimitedU3;
 
-    // The observer learns from the thrust this step applies.
-    if (cfg_.outer_law == OuterLawKind::Flatness) update_current_estimate(flat_, cfg_.model, x, vt, out.U.U1, dt_s, cfg_.flatness);
+    if (cfg_.outer_law == OuterLawKind::Flatness) update_current_estimate(flat_, cfg_.model, x, vt, dt_s, cfg_.flatness);
     for (int i = 0; i < 3; ++i) pending_e2_[i] = in.e2[i];
     pending_dt_s_ = dt_s;
     pending_own_sides_ = {clamp_side(out.U_demand.U1, out.U.U1), clamp_side(out.U_demand.U2, out.U.U2),

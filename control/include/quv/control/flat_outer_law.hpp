@@ -55,10 +55,9 @@ template <class T> struct FlatnessGains {
 /// What the flatness law carries from step to step: the current observer's (update_current_estimate)
 /// and the command after its low-pass (smooth_attitude).
 template <class T> struct FlatnessState {
-  T nu_hat[3];          // the observer's u, v, w, m/s
-  T force[3];           // its force the model lacks, body frame, N
-  T current[3];         // the horizontal current in it, earth frame, m/s (ζ: 0)
-  T vertical_force;     // and the vertical force (B − W the model lacks), N
+  T nu_hat[2];   // the observer's u, v, m/s
+  T force[2];    // its force across the axis the rows lack, body x and y, N
+  T current[3];  // that force read as a horizontal current, earth frame, m/s (ζ: 0)
   T theta_smooth, phi_smooth;
   bool smooth_primed;
 };
@@ -94,11 +93,10 @@ template <class T> void earth_velocity(const NavState<T>& x, const VehicleTrig<T
 namespace flat_detail {
 /// The surge and sway rows' masses and drags, and the rest of those rows (N_x, N_y).
 template <class T> struct LateralRows {
-  T Mx, My, X_u, Y_v, Nx, Ny, BmW;
+  T Mx, My, X_u, Y_v, Nx, Ny;
 };
 
-/// The (θ, φ) for which e1(θ)·(M_x a − X_u w − b) = N_x and e2(φ, θ)·(M_y a − Y_v w − b) = N_y, with
-/// b = (0, 0, B − W) the net buoyancy and a the
+/// The (θ, φ) for which e1(θ)·(M_x a − X_u w) = N_x and e2(φ, θ)·(M_y a − Y_v w) = N_y, with a the
 /// wanted acceleration and w the velocity through the water, earth frame. Each equation has two
 /// roots π apart: the one whose thrust axis is nearer the hint's. False when a force is too small
 /// to give a direction.
@@ -110,8 +108,6 @@ bool solve_attitude(const LateralRows<T>& r, const T (&a)[3], const T (&w)[3], T
     A[i] = r.Mx * a[i] - r.X_u * w[i];
     B[i] = r.My * a[i] - r.Y_v * w[i];
   }
-  A[2] -= r.BmW;
-  B[2] -= r.BmW;
   const T sA = A[0] * s_hint_theta + A[2] * c_hint_theta < T(0) ? T(-1) : T(1);
   const T rA = sm::sqrt(A[0] * A[0] + A[2] * A[2]);
   if (!(rA > T(1e-6))) return false;
@@ -159,12 +155,7 @@ FlatAngles<T> flat_attitude_angles(const VehicleParams<T>& vp, const NavState<T>
   const T wx = d.phi_d_dot, wy = q_ff * vt.cphi * vt.cphi, wz = -q_ff * vt.sphi * vt.cphi;
   rows.Nx = rows.Mx * (wy * x.w - wz * x.v) - Mz * q_ff * x.w;
   rows.Ny = rows.My * (wz * x.u - wx * x.w) + Mz * p_ff * x.w;
-  // The net buoyancy is a vertical force, so it joins the force vectors (in the earth frame, where
-  // it is one number) rather than N, which would hold it at the present attitude: at low speed its
-  // part across the axis changes with the tilt faster than the drag's does. It is the observer's,
-  // not the model's B − W: across the axis the drag can give only a few newtons at these speeds,
-  // and the model's 2 % of weight (6 N) taken on trust already tilts the axis over.
-  rows.BmW = s.vertical_force;
+
 
   T V[3];
   earth_velocity(x, vt, V);
@@ -253,64 +244,41 @@ VirtualControl<T> flat_virtual_control(const NavState<T>& x, const VehicleTrig<T
   return a;
 }
 
-/// The current estimate: a disturbance observer on the surge, sway and heave rows of eq. (15),
+/// The current estimate: a disturbance observer on the surge and sway rows of eq. (15),
 ///   M_x u̇ = X_u u − M_z q w + F_x,  M_y v̇ = Y_v v + M_z p w + F_y,
-///   M_z ẇ = U1 + Z_w w + M_x q u − M_y p v + F_z,
-/// with F what those rows lack, body frame: the restoring force too. ν̂ integrates the rows plus 2ω (ν − ν̂) and F̂
+/// with F what those rows lack, body frame. û, v̂ integrate the rows plus 2ω (ν − ν̂) and F̂
 /// integrates ω² M (ν − ν̂): with a constant F the error e = ν − ν̂ obeys ë + 2ω ė + ω² e = 0, both
-/// poles at −ω. F̂ is then split into what the balance can use: a horizontal current c (its drag,
-/// D J1ᵀ c with D = −diag(X_u, Y_v, Z_w)) and a vertical force F_v (the net buoyancy B − W,
-/// J1ᵀ (0, 0, F_v)): three equations, three unknowns. A wrong weight taken for a current would tilt
-/// the axis ever further into it. ω = 0 switches the observer off. `U1` is the thrust applied.
+/// poles at −ω. F̂ is then read as the drag of a horizontal current c, F = D J1ᵀ (c_ξ, c_η, 0) with
+/// D = −diag(X_u, Y_v): two equations, two unknowns. The rows leave out the model's restoring force,
+/// and the balance assumes none across the axis: the drag can give only a few newtons there at
+/// these speeds, and the model's 2 % of weight (6 N) taken on trust tilts the axis over (the heave
+/// row, where the inner loop's integral takes the weight error, does not enter). The heave row is
+/// left out of the observer too: the nav delay and the motors' lag make its thrust term wrong by
+/// far more than a current's drag. ω = 0 switches the observer off.
 template <class T>
 void update_current_estimate(FlatnessState<T>& s, const VehicleParams<T>& vp, const NavState<T>& x,
-                             const VehicleTrig<T>& vt, T U1, T dt_s, const FlatnessGains<T>& g) {
+                             const VehicleTrig<T>& vt, T dt_s, const FlatnessGains<T>& g) {
   if (!(g.observer_rate > T(0))) return;
   const T Mx = vp.m - vp.X_udot, My = vp.m - vp.Y_vdot, Mz = vp.m - vp.Z_wdot;
-  // No restoring force in the rows: the split below finds the net buoyancy itself (the model's
-  // B − W is not trusted, see flat_attitude_angles).
-  const T accel[3] = {(vp.X_u * x.u - Mz * x.q * x.w + s.force[0]) / Mx,
-                      (vp.Y_v * x.v + Mz * x.p * x.w + s.force[1]) / My,
-                      (U1 + vp.Z_w * x.w + Mx * x.q * x.u - My * x.p * x.v + s.force[2]) / Mz};
-  const T nu[3] = {x.u, x.v, x.w};
-  const T M[3] = {Mx, My, Mz};
-  const T D[3] = {-vp.X_u, -vp.Y_v, -vp.Z_w};
+  const T accel[2] = {(vp.X_u * x.u - Mz * x.q * x.w + s.force[0]) / Mx,
+                      (vp.Y_v * x.v + Mz * x.p * x.w + s.force[1]) / My};
+  const T nu[2] = {x.u, x.v};
+  const T M[2] = {Mx, My};
+  const T D[2] = {-vp.X_u, -vp.Y_v};
   const T w = g.observer_rate;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 2; ++i) {
     const T e = nu[i] - s.nu_hat[i];
     s.nu_hat[i] += dt_s * (accel[i] + T(2) * w * e);
-    // The limits are given as a current: the force its drag makes along each axis.
+    // The limits are given as a current: the force its drag makes across each axis.
     const T f_max = D[i] * g.max_current, f_step = D[i] * g.max_current_rate * dt_s;
     s.force[i] = sm::clamp(s.force[i] + sm::clamp(dt_s * w * w * M[i] * e, -f_step, f_step), -f_max, f_max);
   }
-  // F̂ = c_ξ D r1 + c_η D r2 + F_v r3, with r1, r2, r3 the rows of J1 (earth axes in body
-  // components); Cramer's rule.
-  const T r1[3] = {vt.ctheta, vt.sphi * vt.stheta, vt.cphi * vt.stheta};
-  const T r2[3] = {T(0), vt.cphi, -vt.sphi};
-  const T r3[3] = {-vt.stheta, vt.ctheta * vt.sphi, vt.ctheta * vt.cphi};
-  T a[3][3];
-  for (int i = 0; i < 3; ++i) {
-    a[i][0] = D[i] * r1[i];
-    a[i][1] = D[i] * r2[i];
-    a[i][2] = r3[i];
-  }
-  const auto det3 = [](const T (&m)[3][3]) {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  };
-  const T det = det3(a);
-  if (!(sm::abs(det) > T(1e-6) * D[0] * D[1])) return;  // the axis near horizontal: keep the last split
-  T sol[3];
-  for (int j = 0; j < 3; ++j) {
-    T m[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) m[i][k] = k == j ? s.force[i] : a[i][k];
-    sol[j] = det3(m) / det;
-  }
-  s.current[0] = sm::clamp(sol[0], -g.max_current, g.max_current);
-  s.current[1] = sm::clamp(sol[1], -g.max_current, g.max_current);
+  // J1ᵀ (c_ξ, c_η, 0) = (cθ c_ξ, sφ sθ c_ξ + cφ c_η, ·).
+  const T c_xi = s.force[0] / (D[0] * vt.ctheta);
+  const T c_eta = (s.force[1] / D[1] - vt.sphi * vt.stheta * c_xi) / vt.cphi;
+  s.current[0] = sm::clamp(c_xi, -g.max_current, g.max_current);
+  s.current[1] = sm::clamp(c_eta, -g.max_current, g.max_current);
   s.current[2] = T(0);
-  s.vertical_force = sol[2];
 }
 
 }  // namespace quv
