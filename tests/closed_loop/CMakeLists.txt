@@ -4,3 +4,4 @@ target_compile_definitions(test_model_mismatch PRIVATE QUV_PARAMS_DIR="${PROJECT
 quv_test(test_robust_defaults closed-loop test_robust_defaults.cpp)
 quv_test(test_ocean_current_closed_loop closed-loop test_ocean_current.cpp)
 quv_test(test_campaign closed-loop test_campaign.cpp)
+quv_test(test_flatness_law closed-loop test_flatness_law.cpp)

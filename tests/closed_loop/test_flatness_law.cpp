@@ -1,0 +1,76 @@
+// Issue 10 item 4: the flatness outer law (docs/outer_law.md) against the paper's, both flown here
+// with the same inner loop, plant and thrust limit. What is pinned: on the helix and the aggressive
+// curve the steady error band (max |error| after 100 s, each axis) at most 0.2 of the paper law's,
+// with the chattering (mean |ΔU| per step after 100 s) within 1 % of it; under a steady current of
+// 0.3 m/s the worst error after 60 s below 0.5 m, where the paper's law sits 8-10 m off
+// (test_ocean_current.cpp); the paper's law stays the default.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "quv/sim/metrics.hpp"
+#include "quv/sim/simulation.hpp"
+
+namespace quv::sim {
+namespace {
+
+RunResult fly(ScenarioKind s, OuterLawKind law, const OceanCurrentParams& current = {}, double duration_s = 800.0) {
+  RunConfig cfg;
+  cfg.scenario = s;
+  cfg.controller = ControllerKind::Nitsmc;
+  cfg.dt_s = 0.01;
+  cfg.duration_s = duration_s;
+  SimParams p;
+  p.controller.outer_law = law;
+  p.current = current;
+  return run_closed_loop(cfg, p);
+}
+
+double largest_abs(const Range& r) { return std::max(std::fabs(r.min), std::fabs(r.max)); }
+
+void expect_beats_the_paper_law(ScenarioKind s) {
+  const RunSummary paper = summarize(s, fly(s, OuterLawKind::Paper));
+  const RunSummary flat = summarize(s, fly(s, OuterLawKind::Flatness));
+  const char* axis[3] = {"xi", "eta", "zeta"};
+  EXPECT_EQ(flat.rejected_steps, 0u);
+  for (int i = 0; i < 3; ++i) {
+    const double ours = largest_abs(flat.error_band_after_100s[i]), theirs = largest_abs(paper.error_band_after_100s[i]);
+    std::printf("%s %s: max |error| after 100 s %.4f m (paper's law %.4f m), mean |dU%d| %.5f (%.5f)\n",
+                scenario_name(s), axis[i], ours, theirs, i + 1, flat.mean_abs_dU_after_100s[i],
+                paper.mean_abs_dU_after_100s[i]);
+    EXPECT_LE(ours, 0.2 * theirs) << axis[i];
+    EXPECT_LE(flat.mean_abs_dU_after_100s[i], 1.01 * paper.mean_abs_dU_after_100s[i]) << "U" << i + 1;
+  }
+}
+
+TEST(FlatnessLaw, HelixBandsAFifthOfThePaperLaws) { expect_beats_the_paper_law(ScenarioKind::Helix); }
+TEST(FlatnessLaw, AggressiveBandsAFifthOfThePaperLaws) { expect_beats_the_paper_law(ScenarioKind::Aggressive); }
+
+TEST(FlatnessLaw, SteadyCurrentOfThreeTenthsLeavesDecimetresNotMetres) {
+  OceanCurrentParams current;
+  current.mean_m_s = {0.3, 0.0, 0.0};
+  for (ScenarioKind s : {ScenarioKind::Helix, ScenarioKind::Aggressive}) {
+    const RunResult r = fly(s, OuterLawKind::Flatness, current, 300.0);
+    ASSERT_LT(r.diverged_at_s, 0.0);
+    EXPECT_EQ(r.rejected_steps, 0u);
+    double worst = 0, attitude = 0;
+    for (const Sample& k : r.samples) {
+      attitude = std::max({attitude, std::fabs(k.nav.phi), std::fabs(k.nav.theta)});
+      if (k.t_s < 60) continue;
+      worst = std::max(worst, std::hypot(k.nav.xi - k.ref.pos[0], k.nav.eta - k.ref.pos[1], k.nav.zeta - k.ref.pos[2]));
+    }
+    std::printf("%s, 0.3 m/s along xi: worst |error| after 60 s %.3f m, |attitude| up to %.2f rad\n", scenario_name(s),
+                worst, attitude);
+    EXPECT_LT(worst, 0.5) << scenario_name(s);
+    EXPECT_LT(attitude, 1.3) << "inside the reference's 1.4 rad tilt limit";
+  }
+}
+
+TEST(FlatnessLaw, ThePapersLawStaysTheDefault) {
+  EXPECT_EQ(SimParams{}.controller.outer_law, OuterLawKind::Paper);
+}
+
+}  // namespace
+}  // namespace quv::sim
