@@ -99,6 +99,20 @@ expect_error "unknown scenario 'spiral'" campaign --scenario spiral --no-plots
 expect_error "--current-max must be a speed" campaign --current-max 9 --no-plots
 expect_error "--current-max must be a speed" campaign --current-max nan --no-plots
 expect_error "unknown actuators 'magic'" campaign --actuators magic --no-plots
+expect_error "unknown outer law 'pid' (expected one of paper, flatness)" run --scenario helix --outer-law pid --no-plots
+expect_error "unknown outer law 'Paper' (expected one of paper, flatness)" compare --scenario helix --outer-law Paper --no-plots
+expect_error "unknown outer law 'flat' (expected one of paper, flatness)" campaign --outer-law flat --runs 1 --no-plots
+printf '{"controller": {"outer_law": "fast"}}' >"$work/law.json"
+expect_error "controller.outer_law must be one of paper, flatness" run --scenario helix --params "$work/law.json" --no-plots
+printf '{"controller": {"flatness": {"max_offset_rad": 2}}}' >"$work/offset.json"
+expect_error "controller.flatness.max_offset_rad must be in (0, pi/2)" run --scenario helix --params "$work/offset.json" --no-plots
+laws=$("$sim" outer-laws)
+if [ "$laws" != $'paper\nflatness' ]; then
+  echo "FAIL: quv-sim outer-laws printed '$laws' (wanted paper, then flatness, one a line)"
+  failures=$((failures + 1))
+else
+  echo "ok: quv-sim outer-laws lists paper first"
+fi
 expect_error "--steady-from must be" campaign --duration 50 --no-plots
 expect_error "duration must be a positive number" campaign --duration nan --steady-from 0 --no-plots
 expect_error "plant.m must be positive" campaign --params "$work/negative.json" --no-plots
