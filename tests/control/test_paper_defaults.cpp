@@ -46,6 +46,14 @@ TEST(PaperDefaults, GainsAndLimitsAreTheDocumentedOnes) {
   EXPECT_TRUE(std::isinf(c.output_limit.U2) && std::isinf(c.output_limit.U3));
   EXPECT_EQ(c.max_attitude, 1.5);
   EXPECT_EQ(c.reference.max_tilt, 1.4);
+  // The paper's outer law by default; the flatness law's gains those of docs/outer_law.md.
+  EXPECT_EQ(c.outer_law, quv::OuterLawKind::Paper);
+  EXPECT_EQ(c.flatness.k_pos, 0.08);
+  EXPECT_EQ(c.flatness.k_vel, 0.5);
+  EXPECT_EQ(c.flatness.observer_rate, 1.5);
+  EXPECT_EQ(c.flatness.max_current, 1.0);
+  EXPECT_EQ(c.flatness.max_current_rate, 0.03);
+  EXPECT_EQ(c.flatness.max_offset, 0.15);
   const double beta[3] = {10.0, 30.0, 10.0}, bsc[3] = {5.0, 25.0, 5.0};  // w, p, q
   for (int i = 0; i < 3; ++i) {
     const auto& g = quv::default_nitsmc_gains().ch[i];

@@ -62,6 +62,13 @@ void expect_params_eq(const SimParams& a, const SimParams& b) {
   QUV_EXPECT_FIELD(a, b, controller.output_limit.U2);
   QUV_EXPECT_FIELD(a, b, controller.output_limit.U3);
   QUV_EXPECT_FIELD(a, b, controller.max_attitude);
+  EXPECT_EQ(a.controller.outer_law, b.controller.outer_law) << "controller.outer_law";
+  QUV_EXPECT_FIELD(a, b, controller.flatness.k_pos);
+  QUV_EXPECT_FIELD(a, b, controller.flatness.k_vel);
+  QUV_EXPECT_FIELD(a, b, controller.flatness.observer_rate);
+  QUV_EXPECT_FIELD(a, b, controller.flatness.max_current);
+  QUV_EXPECT_FIELD(a, b, controller.flatness.max_current_rate);
+  QUV_EXPECT_FIELD(a, b, controller.flatness.max_offset);
   for (int i = 0; i < 3; ++i) {
     SCOPED_TRACE("nitsmc channel " + std::to_string(i));
     QUV_EXPECT_FIELD(a, b, nitsmc.ch[i].beta);
@@ -117,6 +124,8 @@ SimParams odd_params() {
   p.controller.filter_tau_s = 0.045;
   p.controller.output_limit = {240.0, kInf, 12.5};
   p.controller.max_attitude = 1.45;
+  p.controller.outer_law = OuterLawKind::Flatness;
+  p.controller.flatness = {0.07, 0.45, 1.25, 0.75, 0.025, 0.125};
   p.nitsmc.ch[0] = {11.0, 5.0, 3.0, 2.5, 0.2};
   p.nitsmc.ch[1] = {12.0, 7.0, 5.0, 0.0, 0.15};
   p.nitsmc.ch[2] = {13.0, 11.0, 7.0, 4.5, 0.05};
@@ -178,7 +187,15 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
                        {"output_limit", limit},
                        {"max_attitude_rad", 1.5},
                        {"min_planar_speed_m_s", 1e-9},
-                       {"max_tilt_rad", 1.4}}},
+                       {"max_tilt_rad", 1.4},
+                       {"outer_law", "paper"},
+                       {"flatness",
+                        {{"k_pos", 0.08},
+                         {"k_vel", 0.5},
+                         {"observer_rad_s", 1.5},
+                         {"max_current_m_s", 1.0},
+                         {"max_current_rate_m_s2", 0.03},
+                         {"max_offset_rad", 0.15}}}}},
                      {"actuators", {{"limit", limit}}},
                      // T200 at 20 V (docs/allocation.md): 3900 rev/min, 6.7 / 5.05 kgf, 1.10 N m, b = 0.30 m.
                      {"thrusters",
