@@ -8,7 +8,7 @@
 // gives a_r's part across the axis. The paper's law points the axis along the desired velocity and
 // lets a position error build until its feedback tilts the axis: that error is its steady error.
 // Here, with V the velocity over ground, ĉ the estimated current and N_x, N_y the rest of the surge
-// and sway rows of eq. (15) (Coriolis, restoring) at the reference's turn rate,
+// and sway rows of eq. (15) (their Coriolis terms) at the reference's turn rate,
 //   a_r = a_d − k_vel (V − v_d) − k_pos (p − p_d),
 //   e1(θ)·(M_x a_r − X_u (V − ĉ)) = N_x,  e2(φ, θ)·(M_y a_r − Y_v (V − ĉ)) = N_y,
 // two equations in (θ_c, φ_c) solved in closed form (e1 depends on θ only). The attitude then
@@ -16,7 +16,8 @@
 // and α_w is the paper's. With the attitude on its command, the position error across the axis
 // obeys ë = −k_vel ė − k_pos e + d (c − ĉ), d = −X_u/M_x or −Y_v/M_y, with c the current and ĉ
 // its estimate by a disturbance observer on the same rows (update_current_estimate), which
-// converges on its own, whatever e does.
+// converges on its own, whatever e does. The balance takes the vehicle as neutrally buoyant across
+// the axis (the model's B − W is not trusted there; docs/outer_law.md says why).
 #include "quv/control/attitude_trig.hpp"
 #include "quv/control/outer_law.hpp"
 #include "quv/control/reference.hpp"
@@ -40,12 +41,13 @@ template <class T> struct FlatnessGains {
   T k_pos;        // position-error gain, 1/s² (the lateral loop's ω_n²)
   T k_vel;        // velocity-error gain, 1/s (its 2 ζ ω_n)
   T observer_rate;  // ω of the current observer (both poles at −ω), rad/s; 0 switches it off
-  // The estimated force along each body axis is held within the drag of this current…
+  // The estimated force across the axis (body x, y) is held within the drag of this current…
   T max_current;       // m/s (and so is each earth component of the current estimate)
   // …and moves at most as fast as that of a current changing at this rate: the start's transients
   // are no disturbance, and one that swings the commanded attitude must do so gently. m/s².
   T max_current_rate;
-  T max_offset;   // |θ_c − θ_d| and |φ_c − φ_d| at most this, rad: large errors saturate here
+  T max_offset;   // the command within this of the feed-forward attitude, rad: large errors
+                  // saturate here
 
   template <class U> constexpr FlatnessGains<U> cast() const {
     return {U(k_pos), U(k_vel), U(observer_rate), U(max_current), U(max_current_rate), U(max_offset)};
