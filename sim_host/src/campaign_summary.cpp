@@ -41,6 +41,16 @@ double nearest_rank(std::vector<double> values, double p) {
   return values[std::max<size_t>(rank, 1) - 1];
 }
 
+// ", the flatness outer law" when the base parameters chose another law than the paper's (whose
+// summaries stay as they were), "" otherwise.
+static std::string outer_law_words(const json& settings) {
+  const json::json_pointer where("/base_params/controller/outer_law");
+  if (!settings.is_object() || !settings.contains(where)) return "";
+  const json& law = settings.at(where);
+  if (!law.is_string() || law == "paper") return "";
+  return ", the " + law.get<std::string>() + " outer law";
+}
+
 std::string campaign_summary_markdown(const json& campaign) {
   const json& s = campaign["settings"];
   const json& runs = campaign["runs"];
@@ -49,7 +59,7 @@ std::string campaign_summary_markdown(const json& campaign) {
   md << "# Robustness campaign\n\n"
      << n << " paired runs of the " << s["scenario"].get<std::string>() << ", " << s["duration_s"].dump()
      << " s each (dt " << s["dt_s"].dump() << " s, control " << s["control_hz"].dump() << " Hz, "
-     << s["actuators"].get<std::string>() << "), seed " << s["seed"].dump()
+     << s["actuators"].get<std::string>() << outer_law_words(s) << "), seed " << s["seed"].dump()
      << ". Each run draws the controller's model (every parameter ×" << s["ranges"]["model_factor"][0].dump() << "–"
      << s["ranges"]["model_factor"][1].dump() << ", weight ×" << s["ranges"]["weight_factor"][0].dump() << "–"
      << s["ranges"]["weight_factor"][1].dump() << "), a current up to " << s["ranges"]["current_speed_m_s"][1].dump()
