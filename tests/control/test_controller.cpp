@@ -382,6 +382,38 @@ TEST(ControllerRejection, NonFiniteOutputLeavesNoTrace) {
   EXPECT_EQ(oa.U.U3, ob.U.U3);
 }
 
+// The same under the flatness outer law, whose observer and command filter are state too: the
+// rejected step leaves them as they were, and reset() clears them.
+TEST(ControllerRejection, FlatnessLawLeavesNoTraceAndResets) {
+  ControllerConfig<double> cfg = quv::default_controller_config();
+  cfg.outer_law = quv::OuterLawKind::Flatness;
+  using Ctl = TrackingController<double, NitsmcInnerLoop<double>>;
+  Ctl a(cfg, quv::default_nitsmc_gains()), b(cfg, quv::default_nitsmc_gains());
+  for (int k = 0; k < 5; ++k) {
+    a.step(near_helix<double>(k), helix<double>(0.01 * k), kDt);
+    b.step(near_helix<double>(k), helix<double>(0.01 * k), kDt);
+  }
+  ASSERT_NE(a.flatness_state().force[0], 0.0) << "the observer has moved: the check means something";
+  NavState<double> x = near_helix<double>(40);
+  x.p = 1e160;
+  x.v = 1e160;
+  ASSERT_TRUE(a.step(x, helix<double>(0.4), kDt).flags & quv::kCtrlNonFiniteOutput);
+  for (int k = 5; k < 10; ++k) {
+    const auto oa = a.step(near_helix<double>(k), helix<double>(0.01 * k), kDt);
+    const auto ob = b.step(near_helix<double>(k), helix<double>(0.01 * k), kDt);
+    ASSERT_TRUE(oa.ok());
+    expect_same(a, oa, b, ob, k);
+    EXPECT_EQ(oa.desired.theta_d, ob.desired.theta_d) << "step " << k;
+    EXPECT_EQ(a.flatness_state().force[1], b.flatness_state().force[1]) << "step " << k;
+  }
+  a.reset();
+  Ctl fresh(cfg, quv::default_nitsmc_gains());
+  const auto oa = a.step(near_helix<double>(0), helix<double>(0.0), kDt);
+  const auto of = fresh.step(near_helix<double>(0), helix<double>(0.0), kDt);
+  expect_same(a, oa, fresh, of, 0);
+  EXPECT_EQ(oa.desired.phi_d, of.desired.phi_d);
+}
+
 // reset() returns the controller to its initial state: the next steps equal a fresh controller's.
 TYPED_TEST(ControllerTyped, ResetEqualsFresh) {
   using T = typename TypeParam::Scalar;

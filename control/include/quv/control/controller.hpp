@@ -1,7 +1,8 @@
 #pragma once
 // One control step: reference (16) -> tracking errors (18) -> virtual controls (24, or the
 // flatness law of docs/outer_law.md) -> filtered α̇ -> inner loop (NITSMC or BSC) -> model
-// inversion (28) -> per-channel output limit with anti-windup. No heap, no exceptions, no I/O: the same source builds for the host and the MCU.
+// inversion (28) -> per-channel output limit with anti-windup. No heap, no exceptions, no I/O:
+// the same source builds for the host and the MCU.
 #include "quv/control/derivative_filter.hpp"
 #include "quv/control/flat_outer_law.hpp"
 #include "quv/control/inner_loop.hpp"
@@ -150,7 +151,8 @@ template <class T, class InnerLoop> class TrackingController {
     if (out.U.U2 != out.U_demand.U2) out.flags |= kCtrlLimitedU2;
     if (out.U.U3 != out.U_demand.U3) out.flags |= kCtrlLimitedU3;
 
-    if (cfg_.outer_law == OuterLawKind::Flatness) update_current_estimate(flat_, cfg_.model, x, vt, dt_s, cfg_.flatness);
+    if (cfg_.outer_law == OuterLawKind::Flatness)
+      update_current_estimate(flat_, cfg_.model, x, vt, dt_s, cfg_.flatness);
     for (int i = 0; i < 3; ++i) pending_e2_[i] = in.e2[i];
     pending_dt_s_ = dt_s;
     pending_own_sides_ = {clamp_side(out.U_demand.U1, out.U.U1), clamp_side(out.U_demand.U2, out.U.U2),
