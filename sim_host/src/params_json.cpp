@@ -166,6 +166,8 @@ std::string apply_params(const json& doc, SimParams& out) {
                                 {"max_current_m_s", &f.max_current, kNonNegative},
                                 {"max_current_rate_m_s2", &f.max_current_rate, kPositive},
                                 {"max_offset_rad", &f.max_offset,
+                                 Rule{[](double x) { return x > 0 && x < M_PI / 2; }, "in (0, pi/2)"}},
+                                {"max_tilt_rad", &f.max_tilt,
                                  Rule{[](double x) { return x > 0 && x < M_PI / 2; }, "in (0, pi/2)"}}});
           }},
          {"bsc",
@@ -290,7 +292,8 @@ json params_to_json(const SimParams& p) {
               {"observer_rad_s", c.flatness.observer_rate},
               {"max_current_m_s", c.flatness.max_current},
               {"max_current_rate_m_s2", c.flatness.max_current_rate},
-              {"max_offset_rad", c.flatness.max_offset}}},
+              {"max_offset_rad", c.flatness.max_offset},
+              {"max_tilt_rad", c.flatness.max_tilt}}},
             {"bsc", {{"c_w", p.bsc.c[0]}, {"c_p", p.bsc.c[1]}, {"c_q", p.bsc.c[2]}}},
             {"filter_tau_s", c.filter_tau_s},
             {"output_limit", limit_json(c.output_limit)},

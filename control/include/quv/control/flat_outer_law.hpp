@@ -48,9 +48,12 @@ template <class T> struct FlatnessGains {
   T max_current_rate;
   T max_offset;   // the command within this of the feed-forward attitude, rad: large errors
                   // saturate here
+  T max_tilt;     // |θ_c|, |φ_c| at most this, rad (and at most the reference's limit): a margin
+                  // below the 1.5 rad at which the controller rejects the navigation state, which a
+                  // command at 1.4 rad overshoots in a strong current on the aggressive curve
 
   template <class U> constexpr FlatnessGains<U> cast() const {
-    return {U(k_pos), U(k_vel), U(observer_rate), U(max_current), U(max_current_rate), U(max_offset)};
+    return {U(k_pos), U(k_vel), U(observer_rate), U(max_current), U(max_current_rate), U(max_offset), U(max_tilt)};
   }
 };
 
@@ -141,8 +144,9 @@ template <class T> T clamp_around(T x, T centre, T half_width, bool& cut) {
 template <class T>
 FlatAngles<T> flat_attitude_angles(const VehicleParams<T>& vp, const NavState<T>& x, const VehicleTrig<T>& vt,
                                    const TrajectoryPoint<T>& ref, const DesiredMotion<T>& d,
-                                   const FlatnessState<T>& s, const FlatnessGains<T>& g, T max_tilt) {
+                                   const FlatnessState<T>& s, const FlatnessGains<T>& g, T reference_max_tilt) {
   FlatAngles<T> out{d.theta_d, d.phi_d, false, false};
+  const T max_tilt = g.max_tilt < reference_max_tilt ? g.max_tilt : reference_max_tilt;
   if (d.flags & kRefHover) return out;
   // The rest of the surge and sway rows at the reference's turn rate: feed-forward only, so that
   // the command does not feed back the inner loop's rate transients (docs/outer_law.md).
