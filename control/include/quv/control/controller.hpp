@@ -101,21 +101,24 @@ template <class T, class InnerLoop> class TrackingController {
     // saved: the inner loop's gains and plans are read-only.
     const typename InnerLoop::State saved_state = inner_.state();
     const DerivativeFilter<T> saved_filter[3] = {filter_[0], filter_[1], filter_[2]};
-    const FlatnessState<T> saved_flat = flat_;
     if (pending_valid_) inner_.integrate(pending_e2_, pending_dt_s_, pending_windup().side);
     // The attitude's trig once for the whole step (attitude_trig.hpp).
     const VehicleTrig<T> vt = vehicle_trig(x.phi, x.theta);
     ErrorTrig<T> et;
     const T filter_gain = DerivativeFilter<T>::gain(dt_s, cfg_.filter_tau_s);
-    if (cfg_.outer_law == OuterLawKind::Flatness) {
-      // The attitude to track is the law's command; the log and BSC's coupling terms see it.
+    const bool flat_law = cfg_.outer_law == OuterLawKind::Flatness;
+    if (flat_law) {
+      // The attitude to track is the law's command; the log and BSC's coupling terms see it. The
+      // law's state moves in a copy, kept only if the step is accepted (the paper's law copies
+      // nothing).
+      flat_next_ = flat_;
       FlatAngles<T> c =
-          flat_attitude_angles(cfg_.model, x, vt, ref, out.desired, flat_, cfg_.flatness, cfg_.reference.max_tilt);
+          flat_attitude_angles(cfg_.model, x, vt, ref, out.desired, flat_next_, cfg_.flatness, cfg_.reference.max_tilt);
       if (c.solved) {
-        smooth_attitude(flat_, c.theta, c.phi, filter_gain);
+        smooth_attitude(flat_next_, c.theta, c.phi, filter_gain);
         out.desired = flat_motion(out.desired, c.theta, c.phi);
       } else {
-        flat_.smooth_primed = false;
+        flat_next_.smooth_primed = false;
       }
       out.error = tracking_error(x, vt, ref, out.desired);
       et = error_trig(vt, out.desired);
@@ -141,7 +144,6 @@ template <class T, class InnerLoop> class TrackingController {
     if (!sm::isfinite(out.U_demand.U1) || !sm::isfinite(out.U_demand.U2) || !sm::isfinite(out.U_demand.U3)) {
       inner_.restore(saved_state);
       for (int i = 0; i < 3; ++i) filter_[i] = saved_filter[i];
-      flat_ = saved_flat;
       reject(out, out.flags | kCtrlNonFiniteOutput);
       return out;
     }
@@ -151,8 +153,10 @@ template <class T, class InnerLoop> class TrackingController {
     if (out.U.U2 != out.U_demand.U2) out.flags |= kCtrlLimitedU2;
     if (out.U.U3 != out.U_demand.U3) out.flags |= kCtrlLimitedU3;
 
-    if (cfg_.outer_law == OuterLawKind::Flatness)
+    if (flat_law) {
+      flat_ = flat_next_;
       update_current_estimate(flat_, cfg_.model, x, vt, dt_s, cfg_.flatness);
+    }
     for (int i = 0; i < 3; ++i) pending_e2_[i] = in.e2[i];
     pending_dt_s_ = dt_s;
     pending_own_sides_ = {clamp_side(out.U_demand.U1, out.U.U1), clamp_side(out.U_demand.U2, out.U.U2),
@@ -231,6 +235,7 @@ template <class T, class InnerLoop> class TrackingController {
   InnerLoop inner_;
   DerivativeFilter<T> filter_[3];
   FlatnessState<T> flat_{};
+  FlatnessState<T> flat_next_{};  // flat_ as the step being computed moves it (see step)
   T pending_e2_[3]{};
   T pending_dt_s_{0};
   SaturationSides pending_own_sides_{};

@@ -141,8 +141,11 @@ template <class T> T clamp_around(T x, T centre, T half_width, bool& cut) {
 /// held within f ± max_offset (so that large errors saturate, while a strong current may still tilt
 /// the axis as far as it must) and within ±max_tilt. Hover (the depth steps between their moves)
 /// and a force too small to give a direction keep the reference's attitude.
+// flat_attitude_angles, flat_virtual_control and update_current_estimate are kept out of line:
+// inlined into TrackingController::step they cost the paper's law, the default, which never calls
+// them, 53 instructions a step on the Cortex-M4F (register spills); out of line, 19.
 template <class T>
-FlatAngles<T> flat_attitude_angles(const VehicleParams<T>& vp, const NavState<T>& x, const VehicleTrig<T>& vt,
+[[gnu::noinline]] FlatAngles<T> flat_attitude_angles(const VehicleParams<T>& vp, const NavState<T>& x, const VehicleTrig<T>& vt,
                                    const TrajectoryPoint<T>& ref, const DesiredMotion<T>& d,
                                    const FlatnessState<T>& s, const FlatnessGains<T>& g, T reference_max_tilt) {
   FlatAngles<T> out{d.theta_d, d.phi_d, false, false};
@@ -239,7 +242,7 @@ template <class T> void smooth_attitude(FlatnessState<T>& s, T& theta, T& phi, T
 /// θ̇ = θ̇_d − k3 sin(θ − θ_c) through eq. (5), and the paper's α_w = n·v_d − k1 ζ^B.
 /// `e` holds the position error in the body frame and the attitude error to the command.
 template <class T>
-VirtualControl<T> flat_virtual_control(const NavState<T>& x, const VehicleTrig<T>& v, const TrajectoryPoint<T>& ref,
+[[gnu::noinline]] VirtualControl<T> flat_virtual_control(const NavState<T>& x, const VehicleTrig<T>& v, const TrajectoryPoint<T>& ref,
                                        const DesiredMotion<T>& c, const ErrorTrig<T>& et, const TrackingError<T>& e,
                                        const OuterGains<T>& g) {
   const T n_dot_vd = v.cphi * v.stheta * ref.vel[0] - v.sphi * ref.vel[1] + v.cphi * v.ctheta * ref.vel[2];
@@ -262,7 +265,7 @@ VirtualControl<T> flat_virtual_control(const NavState<T>& x, const VehicleTrig<T
 /// left out of the observer too: the nav delay and the motors' lag make its thrust term wrong by
 /// far more than a current's drag. ω = 0 switches the observer off.
 template <class T>
-void update_current_estimate(FlatnessState<T>& s, const VehicleParams<T>& vp, const NavState<T>& x,
+[[gnu::noinline]] void update_current_estimate(FlatnessState<T>& s, const VehicleParams<T>& vp, const NavState<T>& x,
                              const VehicleTrig<T>& vt, T dt_s, const FlatnessGains<T>& g) {
   if (!(g.observer_rate > T(0))) return;
   const T Mx = vp.m - vp.X_udot, My = vp.m - vp.Y_vdot, Mz = vp.m - vp.Z_wdot;
