@@ -25,7 +25,7 @@ endif()
 # -fcallgraph-info=su: each object's call graph and frame sizes, for the build's stack bound
 # (tools/firmware/image_report.py); under LTO, the link writes them per image (<image>.elf.ltrans*.ci).
 # -flto: the control step crosses the codec, the node, the app and the core, one library each;
-# inlined across them the full step is 8 % shorter (tools/insn-count.sh: 4,445 -> 4,152 instructions,
+# inlined across them the full step is 7 % shorter (tools/insn-count.sh: 4,445 -> 4,152 instructions,
 # the same commands bit for bit). One partition: one call graph file per image, small images.
 set(_common "${_cpu} -ffunction-sections -fdata-sections -ffp-contract=off -fno-math-errno -fcallgraph-info=su -flto -flto-partition=one")
 set(CMAKE_C_FLAGS_INIT "${_common}")
