@@ -14,6 +14,7 @@
 #include "plots.hpp"
 #include "quv/sim/campaign_json.hpp"
 #include "quv/sim/campaign_summary.hpp"
+#include "quv/sim/law_scalar_names.hpp"
 #include "quv/sim/outer_law_names.hpp"
 #include "quv/sim/params_json.hpp"
 #include "quv/sim/run_output.hpp"
@@ -153,6 +154,8 @@ void add_campaign_commands(CLI::App& app, CampaignOptions& c, MergeOptions& m) {
   c.cmd->add_option("--actuators", c.actuators, "thrusters | ideal")->capture_default_str();
   c.cmd->add_option("--outer-law", c.outer_law, "outer law of both controllers: " + outer_law_names() +
                                                      " (default: the parameter file's, paper)");
+  c.cmd->add_option("--scalar", c.scalar, "the law's arithmetic: " + law_scalar_names() +
+                                              " (default: the parameter file's, double)");
   c.cmd->add_flag("--no-plots", c.no_plots, "write the JSON and Markdown only");
 
   m.cmd = app.add_subcommand("campaign-merge", "join the parts of a sharded campaign into campaign.json and summary.md");
@@ -195,6 +198,7 @@ int run_campaign_command(const CampaignOptions& c) {
   if (!c.params_file.empty())
     if (std::string err = load_params_file(c.params_file, base); !err.empty()) return fail(kExitBadInput, err);
   if (std::string err = apply_outer_law_option(c.outer_law, base); !err.empty()) return fail(kExitBadInput, err);
+  if (std::string err = apply_scalar_option(c.scalar, base); !err.empty()) return fail(kExitBadInput, err);
   if (std::string err = make_dir(c.out_dir); !err.empty()) return fail(kExitRunError, err);
 
   const int mine = shard_n > 0 ? (s.runs - shard_k + shard_n) / shard_n : s.runs;

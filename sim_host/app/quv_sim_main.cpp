@@ -12,6 +12,7 @@
 #include "campaign_command.hpp"
 #include "plots.hpp"
 #include "quv/cli/cli_support.hpp"
+#include "quv/sim/law_scalar_names.hpp"
 #include "quv/sim/metrics.hpp"
 #include "quv/sim/outer_law_names.hpp"
 #include "quv/sim/paper_report.hpp"
@@ -51,6 +52,7 @@ struct CommonOptions {
   double control_hz = 100.0;
   std::string actuators = "ideal";
   std::string outer_law;  // empty: the parameter file's (the paper's by default)
+  std::string scalar;     // empty: the parameter file's (double by default)
   bool no_plots = false;
 };
 
@@ -65,6 +67,8 @@ void add_common(CLI::App* cmd, CommonOptions& o, bool with_scenario_default) {
   cmd->add_option("--actuators", o.actuators, "ideal (U acts directly, as in the paper) | thrusters (allocation, ESC, motors)")
       ->capture_default_str();
   cmd->add_option("--outer-law", o.outer_law, "outer law: " + outer_law_names() + " (default: the parameter file's, paper)");
+  cmd->add_option("--scalar", o.scalar,
+                  "the law's arithmetic: " + law_scalar_names() + " (default: the parameter file's, double)");
   cmd->add_flag("--no-plots", o.no_plots, "write the CSV and JSON only");
 }
 
@@ -83,7 +87,8 @@ std::string prepare(const CommonOptions& o, const std::string& controller, RunCo
   if (std::string err = validate(cfg); !err.empty()) return err;
   if (!o.params_file.empty())
     if (std::string err = load_params_file(o.params_file, params); !err.empty()) return err;
-  return apply_outer_law_option(o.outer_law, params);
+  if (std::string err = apply_outer_law_option(o.outer_law, params); !err.empty()) return err;
+  return apply_scalar_option(o.scalar, params);
 }
 
 std::string write_text(const std::string& path, const std::string& text) {

@@ -35,6 +35,9 @@ double settling_time(const RunResult& run, const DepthStep& step, double window_
 RunSummary summarize(ScenarioKind scenario, const RunResult& run, double steady_from_s) {
   RunSummary sum{};
   sum.rejected_steps = run.rejected_steps;
+  sum.scalar = run.scalar;
+  sum.saturated_steps = run.saturated_steps;
+  sum.bounded_reference_steps = run.bounded_reference_steps;
   for (auto& r : sum.error_band_after_100s) r = empty_range();
   sum.phi_range = sum.theta_range = empty_range();
   std::array<double, 3> sq{0, 0, 0};

@@ -1,22 +1,16 @@
 #include "quv/sim/outer_law_names.hpp"
 
+#include "quv/sim/named_choice.hpp"
+
 namespace quv::sim {
 
-bool parse_outer_law(const std::string& name, OuterLawKind& out) {
-  for (OuterLawKind k : kOuterLaws) {
-    if (name == outer_law_name(k)) {
-      out = k;
-      return true;
-    }
-  }
-  return false;
-}
+namespace {
+const char* name_of(OuterLawKind k) { return outer_law_name(k); }
+}  // namespace
 
-std::string outer_law_names() {
-  std::string names;
-  for (OuterLawKind k : kOuterLaws) names += (names.empty() ? "" : ", ") + std::string(outer_law_name(k));
-  return names;
-}
+bool parse_outer_law(const std::string& name, OuterLawKind& out) { return parse_choice(name, kOuterLaws, name_of, out); }
+
+std::string outer_law_names() { return choice_names(kOuterLaws, name_of); }
 
 std::string apply_outer_law_option(const std::string& name, SimParams& params) {
   if (name.empty()) return "";

@@ -1,5 +1,6 @@
 #include "quv/sim/params_json.hpp"
 
+#include "quv/sim/law_scalar_names.hpp"
 #include "quv/sim/outer_law_names.hpp"
 
 #include <cmath>
@@ -156,6 +157,11 @@ std::string apply_params(const json& doc, SimParams& out) {
             if (lj.is_string() && parse_outer_law(lj.get<std::string>(), c.outer_law)) return "";
             return "controller.outer_law must be one of " + outer_law_names() + " (a string)";
           }},
+         {"scalar",
+          [&](const json& sj) -> std::string {
+            if (sj.is_string() && parse_law_scalar(sj.get<std::string>(), p.scalar)) return "";
+            return "controller.scalar must be one of " + law_scalar_names() + " (a string)";
+          }},
          {"flatness",
           [&](const json& fj) {
             FlatnessGains<double>& f = c.flatness;
@@ -286,6 +292,7 @@ json params_to_json(const SimParams& p) {
               {"max_travel_speed_m_s", limit_value(c.outer.max_travel_speed)}}},
             {"nitsmc", nitsmc},
             {"outer_law", outer_law_name(c.outer_law)},
+            {"scalar", law_scalar_name(p.scalar)},
             {"flatness",
              {{"k_pos", c.flatness.k_pos},
               {"k_vel", c.flatness.k_vel},

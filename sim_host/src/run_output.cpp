@@ -60,7 +60,10 @@ json summary_to_json(const RunConfig& cfg, const RunSummary& s) {
               {"mean_abs_dU_per_step_after_100s",
                json::array({number(s.mean_abs_dU_after_100s[0]), number(s.mean_abs_dU_after_100s[1]),
                             number(s.mean_abs_dU_after_100s[2])})},
-              {"rejected_control_steps", s.rejected_steps}};
+              {"rejected_control_steps", s.rejected_steps},
+              {"scalar", law_scalar_name(s.scalar)},
+              {"saturated_control_steps", s.saturated_steps},
+              {"bounded_reference_steps", s.bounded_reference_steps}};
   if (cfg.scenario == ScenarioKind::Depth) {
     json st = json::array();
     for (double x : s.settling_s) st.push_back(number(x));

@@ -10,6 +10,7 @@
 #include "quv/control/backstepping.hpp"
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
+#include "quv/control/scalar_bridge.hpp"
 #include "quv/sim/nav_sensor.hpp"
 #include "quv/sim/plant.hpp"
 
@@ -74,12 +75,29 @@ bool physical_state(const NavState<double>& x) {
   return true;
 }
 
+namespace {
+// The law in each scalar, with either inner loop (scalar_bridge.hpp).
+using AnyLaw = std::variant<ScalarBridge<double, NitsmcInnerLoop>, ScalarBridge<double, BacksteppingInnerLoop>,
+                            ScalarBridge<float, NitsmcInnerLoop>, ScalarBridge<float, BacksteppingInnerLoop>,
+                            ScalarBridge<LawFixed, NitsmcInnerLoop>, ScalarBridge<LawFixed, BacksteppingInnerLoop>>;
+
+template <class S> AnyLaw law_in(ControllerKind k, const SimParams& p) {
+  if (k == ControllerKind::Nitsmc) return ScalarBridge<S, NitsmcInnerLoop>(p.controller, p.nitsmc);
+  return ScalarBridge<S, BacksteppingInnerLoop>(p.controller, p.bsc);
+}
+
+AnyLaw make_law(ControllerKind k, const SimParams& p) {
+  switch (p.scalar) {
+    case LawScalar::Float: return law_in<float>(k, p);
+    case LawScalar::Fixed: return law_in<LawFixed>(k, p);
+    case LawScalar::Double: break;
+  }
+  return law_in<double>(k, p);
+}
+}  // namespace
+
 RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const RunProgress& progress) {
-  using Nitsmc = TrackingController<double, NitsmcInnerLoop<double>>;
-  using Bsc = TrackingController<double, BacksteppingInnerLoop<double>>;
-  std::variant<Nitsmc, Bsc> controller =
-      cfg.controller == ControllerKind::Nitsmc ? std::variant<Nitsmc, Bsc>(Nitsmc(params.controller, params.nitsmc))
-                                               : std::variant<Nitsmc, Bsc>(Bsc(params.controller, params.bsc));
+  AnyLaw controller = make_law(cfg.controller, params);
   const Plant plant(params.plant, /*hold_yaw=*/true);
   ActuatedPlant vehicle(plant, cfg.actuators, params.actuator_limit, params.thrusters, initial_state(cfg.scenario),
                         cfg.esc_command_timeout_s);
@@ -91,6 +109,7 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
 
   NavSensor sensor(params.navigation, control_dt);
   RunResult result;
+  result.scalar = params.scalar;
   result.samples.reserve(static_cast<size_t>(n_control) + 1);
   for (long k = 0; k <= n_control; ++k) {
     const double t = k * control_dt;
@@ -122,6 +141,12 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
     if (progress && k % 1000 == 999) progress(t);
     for (long i = 0; i < per_control; ++i) vehicle.step(cfg.dt_s);
   }
+  std::visit(
+      [&](const auto& c) {
+        result.saturated_steps = c.saturated_steps();
+        result.bounded_reference_steps = c.bounded_steps();
+      },
+      controller);
   return result;
 }
 

@@ -102,6 +102,11 @@ expect_error "unknown actuators 'magic'" campaign --actuators magic --no-plots
 expect_error "unknown outer law 'pid' (expected one of paper, flatness)" run --scenario helix --outer-law pid --no-plots
 expect_error "unknown outer law 'Paper' (expected one of paper, flatness)" compare --scenario helix --outer-law Paper --no-plots
 expect_error "unknown outer law 'flat' (expected one of paper, flatness)" campaign --outer-law flat --runs 1 --no-plots
+expect_error "unknown scalar 'int' (expected one of double, float, fixed)" run --scenario helix --scalar int --no-plots
+expect_error "unknown scalar 'Fixed' (expected one of double, float, fixed)" compare --scenario helix --scalar Fixed --no-plots
+expect_error "unknown scalar 'q16' (expected one of double, float, fixed)" campaign --scalar q16 --runs 1 --no-plots
+printf '{"controller": {"scalar": 16}}' >"$work/scalar.json"
+expect_error "controller.scalar must be one of double, float, fixed (a string)" run --scenario helix --params "$work/scalar.json" --no-plots
 printf '{"controller": {"outer_law": "fast"}}' >"$work/law.json"
 expect_error "controller.outer_law must be one of paper, flatness" run --scenario helix --params "$work/law.json" --no-plots
 printf '{"controller": {"flatness": {"max_offset_rad": 2}}}' >"$work/offset.json"

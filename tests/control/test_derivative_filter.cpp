@@ -80,15 +80,16 @@ TEST(DerivativeFilter, ConstantGivesZero) {
   for (int k = 0; k < 10; ++k) EXPECT_EQ(f.update(1.25f, 0.01f, 0.05f), 0.0f);
 }
 
-// The shared-gain form is the same filter: gain() is 1 - exp(-dt/τ), and update_with_gain with it
-// gives what update gives.
+// The shared-gain form is the same filter: gain() is 1 - exp(-dt/τ) and that per second, and
+// update_with_gain with it gives what update gives.
 TEST(DerivativeFilter, SharedGainEqualsUpdate) {
-  EXPECT_DOUBLE_EQ(quv::DerivativeFilter<double>::gain(0.01, 0.05), 1.0 - std::exp(-0.2));
+  const quv::FilterGain<double> g = quv::DerivativeFilter<double>::gain(0.01, 0.05);
+  EXPECT_DOUBLE_EQ(g.fraction, 1.0 - std::exp(-0.2));
+  EXPECT_DOUBLE_EQ(g.rate, (1.0 - std::exp(-0.2)) / 0.01);
   quv::DerivativeFilter<double> a, b;
-  const double g = quv::DerivativeFilter<double>::gain(0.01, 0.05);
   for (int k = 0; k < 20; ++k) {
     const double alpha = std::sin(0.3 * k) + 0.1 * k;
-    EXPECT_EQ(a.update(alpha, 0.01, 0.05), b.update_with_gain(alpha, 0.01, g)) << k;
+    EXPECT_EQ(a.update(alpha, 0.01, 0.05), b.update_with_gain(alpha, g)) << k;
   }
   EXPECT_EQ(a.filtered(), b.filtered());
 }

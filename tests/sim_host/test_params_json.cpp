@@ -190,6 +190,7 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
                        {"min_planar_speed_m_s", 1e-9},
                        {"max_tilt_rad", 1.4},
                        {"outer_law", "paper"},
+                       {"scalar", "double"},
                        {"flatness",
                         {{"k_pos", 0.08},
                          {"k_vel", 0.5},

@@ -163,6 +163,9 @@ RunSummary hand_summary() {
   s.mean_abs_dU_after_100s = {0.5, kNaN, 0.001};
   s.settling_s = {1.25, kNaN, 2.5, 0.75};
   s.rejected_steps = 3;
+  s.scalar = LawScalar::Fixed;
+  s.saturated_steps = 5;
+  s.bounded_reference_steps = 7;
   return s;
 }
 
@@ -187,7 +190,8 @@ TEST(SummaryToJson, KeysAndValuesNaNIsNull) {
     "theta_range": [null, 0.329],
     "peak_abs_U": [250.0, 11.5, null],
     "mean_abs_dU_per_step_after_100s": [0.5, null, 0.001],
-    "rejected_control_steps": 3
+    "rejected_control_steps": 3,
+    "scalar": "fixed", "saturated_control_steps": 5, "bounded_reference_steps": 7
   })");
   EXPECT_EQ(doc, want) << doc.dump(2);
   EXPECT_FALSE(doc.contains("settling_s"));  // settling is for depth only
@@ -219,7 +223,7 @@ TEST(SummaryToJson, DepthAddsSettling) {
   EXPECT_EQ(doc["control_hz"], 50.0);
   EXPECT_EQ(doc["settling_s"], json::parse("[1.25, null, 2.5, 0.75]"));
   EXPECT_EQ(doc["settling_band_fraction"], 0.02);
-  EXPECT_EQ(doc.size(), 17u);  // the 15 keys of every summary and these two
+  EXPECT_EQ(doc.size(), 20u);  // the 18 keys of every summary and these two
 }
 
 TEST(SummaryToJson, AggressiveScenarioName) {

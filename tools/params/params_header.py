@@ -69,7 +69,11 @@ def header(doc, source):
     obj(doc, "", ["plant", "controller", "actuators", "thrusters"], optional=["comment", "current", "navigation"])
     c = obj(doc["controller"], "controller", ["model", "outer", "nitsmc", "bsc", "filter_tau_s", "output_limit",
                                                "max_attitude_rad", "min_planar_speed_m_s", "max_tilt_rad",
-                                               "outer_law", "flatness"])
+                                               "outer_law", "flatness"],
+            # the simulated law's arithmetic (quv-sim --scalar); an image's is its build's
+            optional=["scalar"])
+    if c.get("scalar", "double") not in ("double", "float", "fixed"):
+        raise Bad("controller.scalar must be one of double, float, fixed")
     if c["outer_law"] not in OUTER_LAWS:
         raise Bad(f"controller.outer_law must be one of {', '.join(OUTER_LAWS)}")
     flat = obj(c["flatness"], "controller.flatness", FLATNESS)

@@ -11,6 +11,8 @@ namespace quv {
 
 template <class T> struct BacksteppingGains {
   T c[3];  // w, p, q error gains, 1/s
+
+  template <class U> constexpr BacksteppingGains<U> cast() const { return {{U(c[0]), U(c[1]), U(c[2])}}; }
 };
 
 template <class T> class BacksteppingInnerLoop {
@@ -29,6 +31,7 @@ template <class T> class BacksteppingInnerLoop {
   State state() const { return {}; }
   void restore(const State&) {}
   void reset() {}
+  bool take_saturation() { return false; }  // no state a saturation could feed
   const Gains& gains() const { return gains_; }
 
  private:

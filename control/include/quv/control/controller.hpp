@@ -3,6 +3,8 @@
 // flatness law of docs/outer_law.md) -> filtered α̇ -> inner loop (NITSMC or BSC) -> model
 // inversion (28) -> per-channel output limit with anti-windup. No heap, no exceptions, no I/O:
 // the same source builds for the host and the MCU.
+#include <cstdint>
+
 #include "quv/control/derivative_filter.hpp"
 #include "quv/control/flat_outer_law.hpp"
 #include "quv/control/inner_loop.hpp"
@@ -23,6 +25,9 @@ enum ControlFlag : unsigned {
   kCtrlLimitedU2 = 1u << 11,
   kCtrlLimitedU3 = 1u << 12,
   kCtrlNonFiniteOutput = 1u << 13,  // the law produced NaN/Inf (should never happen): zero output
+  // A fixed-point saturation fed the demand or the state this step moved (never in floating point,
+  // where an overflow is an infinity and rejects the step). Applied as computed, and counted.
+  kCtrlSaturated = 1u << 14,
 };
 
 /// Flags under which the output is a zero wrench and no internal state moved.
@@ -42,10 +47,11 @@ template <class T> struct ControllerConfig {
 
   template <class U> constexpr ControllerConfig<U> cast() const {
     return {model.template cast<U>(),
-            {U(outer.k1), U(outer.k2), U(outer.k3), U(outer.max_travel_speed)},
+            {U(outer.k1), U(outer.k2), U(outer.k3), sm::limit_cast<U>(outer.max_travel_speed)},
             {U(reference.min_planar_speed), U(reference.max_tilt)},
             U(filter_tau_s),
-            {U(output_limit.U1), U(output_limit.U2), U(output_limit.U3)},
+            {sm::limit_cast<U>(output_limit.U1), sm::limit_cast<U>(output_limit.U2),
+             sm::limit_cast<U>(output_limit.U3)},
             U(max_attitude),
             outer_law,
             flatness.template cast<U>()};
@@ -105,7 +111,7 @@ template <class T, class InnerLoop> class TrackingController {
     // The attitude's trig once for the whole step (attitude_trig.hpp).
     const VehicleTrig<T> vt = vehicle_trig(x.phi, x.theta);
     ErrorTrig<T> et;
-    const T filter_gain = DerivativeFilter<T>::gain(dt_s, cfg_.filter_tau_s);
+    const FilterGain<T> filter_gain = DerivativeFilter<T>::gain(dt_s, cfg_.filter_tau_s);
     const bool flat_law = cfg_.outer_law == OuterLawKind::Flatness;
     if (flat_law) {
       // The attitude to track is the law's command; the log and BSC's coupling terms see it. The
@@ -115,7 +121,7 @@ template <class T, class InnerLoop> class TrackingController {
       FlatAngles<T> c =
           flat_attitude_angles(cfg_.model, x, vt, ref, out.desired, flat_next_, cfg_.flatness, cfg_.reference.max_tilt);
       if (c.solved) {
-        smooth_attitude(flat_next_, c.theta, c.phi, filter_gain);
+        smooth_attitude(flat_next_, c.theta, c.phi, filter_gain.fraction);
         out.desired = flat_motion(out.desired, c.theta, c.phi);
       } else {
         flat_next_.smooth_primed = false;
@@ -134,7 +140,7 @@ template <class T, class InnerLoop> class TrackingController {
     const T rate[3] = {x.w, x.p, x.q};
     for (int i = 0; i < 3; ++i) {
       in.e2[i] = rate[i] - alpha[i];
-      in.alpha_dot[i] = out.alpha_dot[i] = filter_[i].update_with_gain(alpha[i], dt_s, filter_gain);
+      in.alpha_dot[i] = out.alpha_dot[i] = filter_[i].update_with_gain(alpha[i], filter_gain);
     }
     in.error = out.error;
     in.error_trig = et;
@@ -164,8 +170,16 @@ template <class T, class InnerLoop> class TrackingController {
     pending_actuator_sides_ = SaturationSides{};
     pending_valid_ = true;
     last_step_accepted_ = true;
+    if (took_saturation(out.U_demand)) {
+      out.flags |= kCtrlSaturated;
+      ++saturated_steps_;
+    }
     return out;
   }
+
+  /// Accepted steps a fixed-point saturation fed (kCtrlSaturated), since construction or reset().
+  /// Always 0 in floating point.
+  uint32_t saturated_steps() const { return saturated_steps_; }
 
   /// Where the actuators cut the last step's wrench (for example the thrust allocation's
   /// desaturation, AllocationResult::limited). The inner loop's anti-windup then stops integrating
@@ -182,6 +196,7 @@ template <class T, class InnerLoop> class TrackingController {
     flat_ = FlatnessState<T>{};
     pending_valid_ = false;
     last_step_accepted_ = false;
+    saturated_steps_ = 0;
   }
 
   /// A new configuration and gains, in place: the controller is then as one constructed with
@@ -200,6 +215,28 @@ template <class T, class InnerLoop> class TrackingController {
 
  private:
   static T limit(T u, T lim) { return sm::clamp(u, -lim, lim); }
+
+  // Whether a saturation fed the demand or the state the step moved. The state then forgets its
+  // flags, which are sticky: an integral saturated once would otherwise flag every later step. In
+  // floating point every term is a constant false and this is no code at all.
+  bool took_saturation(const Wrench<T>& demand) {
+    bool fed = sm::saturated(demand.U1) || sm::saturated(demand.U2) || sm::saturated(demand.U3);
+    if (inner_.take_saturation()) fed = true;
+    for (DerivativeFilter<T>& f : filter_)
+      if (f.take_saturation()) fed = true;
+    if (take_flat_saturation(flat_)) fed = true;
+    return fed;
+  }
+  static bool take_flat_saturation(FlatnessState<T>& s) {
+    T* const values[] = {&s.nu_hat[0], &s.nu_hat[1], &s.force[0], &s.force[1], &s.current[0],
+                         &s.current[1], &s.current[2], &s.theta_smooth, &s.phi_smooth};
+    bool fed = false;
+    for (T* v : values) {
+      if (sm::saturated(*v)) fed = true;
+      *v = sm::without_flags(*v);
+    }
+    return fed;
+  }
 
   // A rejected step applies nothing: zero wrenches, the reason in the flags; what the step had
   // computed before it failed stays for the log, the rest is zero.
@@ -242,6 +279,7 @@ template <class T, class InnerLoop> class TrackingController {
   SaturationSides pending_actuator_sides_{};
   bool pending_valid_{false};
   bool last_step_accepted_{false};
+  uint32_t saturated_steps_{0};
 };
 
 }  // namespace quv

@@ -7,29 +7,47 @@
 
 namespace quv {
 
+/// What the filter covers of the distance to α in one step, 1 - exp(-dt/τ), and that fraction per
+/// second. The rate is formed once with the step, not the filter's step divided by dt afterwards:
+/// in fixed point that division would blow the step's rounding up by 1/dt (100 LSB at 100 Hz).
+template <class T> struct FilterGain {
+  T fraction;
+  T rate;  // fraction / dt, 1/s
+};
+
 template <class T> class DerivativeFilter {
  public:
   /// Returns dα/dt estimated from the sample α taken dt_s after the previous one. The first call
   /// only seeds the filter and returns 0, so a run does not start with a derivative kick.
-  T update(T alpha, T dt_s, T tau_s) { return update_with_gain(alpha, dt_s, gain(dt_s, tau_s)); }
+  T update(T alpha, T dt_s, T tau_s) { return update_with_gain(alpha, gain(dt_s, tau_s)); }
 
   /// The same with the step's gain given: filters that share dt and τ (the three of the controller)
-  /// share one exp().
-  T update_with_gain(T alpha, T dt_s, T gain_of_step) {
+  /// share one exp() and one division.
+  T update_with_gain(T alpha, const FilterGain<T>& g) {
     if (!primed_) {
       filtered_ = alpha;
       primed_ = true;
       return T(0);
     }
-    const T step = gain_of_step * (alpha - filtered_);
-    filtered_ += step;
-    return step / dt_s;
+    const T gap = alpha - filtered_;
+    filtered_ += g.fraction * gap;
+    return g.rate * gap;
   }
 
-  /// The fraction of the distance to α the filter covers in dt: 1 - exp(-dt/τ).
-  static T gain(T dt_s, T tau_s) { return T(1) - sm::exp(-dt_s / tau_s); }
+  static FilterGain<T> gain(T dt_s, T tau_s) {
+    const T fraction = T(1) - sm::exp(-dt_s / tau_s);
+    return {fraction, fraction / dt_s};
+  }
   T filtered() const { return filtered_; }
   void reset() { primed_ = false; filtered_ = T(0); }
+
+  /// Whether a saturation fed the filter's state since the last call, which then forgets it
+  /// (the controller counts it once, not on every later step it feeds).
+  bool take_saturation() {
+    const bool s = sm::saturated(filtered_);
+    filtered_ = sm::without_flags(filtered_);
+    return s;
+  }
 
  private:
   T filtered_{0};

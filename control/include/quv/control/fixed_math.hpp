@@ -59,6 +59,17 @@ template <int F> constexpr Fixed<F> clamp(Fixed<F> x, Fixed<F> lo, Fixed<F> hi) 
   return (x < lo ? lo : (x > hi ? hi : x)).with_flags(f);
 }
 
+/// A saturation fed this value (kFixOverflow), as the controller counts it.
+template <int F> constexpr bool saturated(Fixed<F> x) { return (x.flags() & kFixOverflow) != 0; }
+template <int F> constexpr Fixed<F> without_flags(Fixed<F> x) { return x.without_flags(); }
+
+/// Ten more fraction bits (at most Q2.29): in Q15.16 the NITSMC integral's steady steps, about
+/// 9e-7 (docs/fixed_point.md), are 0.06 LSB and would round away; in Q5.26 they are 58 LSB. Its
+/// range, +-32, is 300 times the largest integral of the paper's runs.
+template <int F> struct IntegralOf<Fixed<F>> {
+  using type = Fixed<(F + 10 < 29 ? F + 10 : 29)>;
+};
+
 namespace fixed_math_detail {
 template <int F> uint32_t magnitude(Fixed<F> x) { return uint32_t(x.raw() < 0 ? -int64_t(x.raw()) : x.raw()); }
 template <int F> Fixed<F> from_q30(int64_t v, uint8_t flags) {

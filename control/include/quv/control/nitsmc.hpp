@@ -53,12 +53,14 @@ template <class T> T nitsmc_surface_rate_ideal(T e1, T e2, const NitsmcChannelGa
 template <class T> class NitsmcInnerLoop {
  public:
   using Gains = NitsmcGains<T>;
+  using Integral = typename sm::IntegralOf<T>::type;  // T in floating point
   explicit NitsmcInnerLoop(const Gains& g)
       : gains_(g), powers_{{g.ch[0].a, g.ch[0].b}, {g.ch[1].a, g.ch[1].b}, {g.ch[2].a, g.ch[2].b}} {}
 
   ChannelAccel<T> accel_command(const InnerLoopInput<T>& in) const {
     T out[3];
-    for (int i = 0; i < 3; ++i) out[i] = nitsmc_accel(e1_[i], in.e2[i], in.alpha_dot[i], gains_.ch[i], powers_[i]);
+    for (int i = 0; i < 3; ++i)
+      out[i] = nitsmc_accel(integral(i), in.e2[i], in.alpha_dot[i], gains_.ch[i], powers_[i]);
     return {out[0], out[1], out[2]};
   }
 
@@ -69,28 +71,39 @@ template <class T> class NitsmcInnerLoop {
       const bool pushes_up = e2[i] < T(0);
       const bool pushes_down = e2[i] > T(0);
       if ((windup[i] > 0 && pushes_up) || (windup[i] < 0 && pushes_down)) continue;
-      e1_[i] += e2[i] * dt_s;
+      e1_[i] += Integral(e2[i]) * Integral(dt_s);
     }
   }
 
   /// What a step changes (the integrals), for the controller to put back after a rejected step.
   struct State {
-    T e1[3];
+    Integral e1[3];
   };
   State state() const { return {{e1_[0], e1_[1], e1_[2]}}; }
   void restore(const State& s) {
     for (int i = 0; i < 3; ++i) e1_[i] = s.e1[i];
   }
 
-  T integral(int channel) const { return e1_[channel]; }
-  T surface(int channel, T e2) const { return nitsmc_surface(e1_[channel], e2, gains_.ch[channel]); }
-  void reset() { e1_[0] = e1_[1] = e1_[2] = T(0); }
+  T integral(int channel) const { return T(e1_[channel]); }
+  T surface(int channel, T e2) const { return nitsmc_surface(integral(channel), e2, gains_.ch[channel]); }
+  void reset() { e1_[0] = e1_[1] = e1_[2] = Integral(0); }
+
+  /// Whether a saturation fed an integral since the last call; the integrals then forget it (the
+  /// controller counts it once, not on every later step it feeds).
+  bool take_saturation() {
+    bool s = false;
+    for (Integral& e : e1_) {
+      s = s || sm::saturated(e);
+      e = sm::without_flags(e);
+    }
+    return s;
+  }
   const Gains& gains() const { return gains_; }
 
  private:
   Gains gains_;
   sm::SignedPowerPair<T> powers_[3];  // each channel's exponents, planned once
-  T e1_[3]{T(0), T(0), T(0)};
+  Integral e1_[3]{Integral(0), Integral(0), Integral(0)};
 };
 
 }  // namespace quv

@@ -56,12 +56,13 @@ DesiredMotion<T> desired_motion(const TrajectoryPoint<T>& ref, const ReferenceLi
   const T sigma = zd < T(0) ? T(-1) : T(1);
   if (zd < T(0)) d.flags |= kRefDescending;
 
-  if (rho < lim.min_planar_speed) {
+  // Not `rho < min`: in fixed point the errata's 1e-9 m/s is 0, and ρ = 0 must still be hover.
+  if (!(rho > lim.min_planar_speed)) {
     // Pure sway (or rest): level attitude; only ζ̇_d survives as w_d (errata §2 rule 2). A nonzero
     // η̇_d here cannot be flown with the thrust axis up, so flag it rather than hide it.
     d.w_d = zd;
     d.flags |= kRefHover;
-    if (sm::abs(yd) >= lim.min_planar_speed) d.flags |= kRefTiltLimit;
+    if (sm::abs(yd) > lim.min_planar_speed) d.flags |= kRefTiltLimit;
     return d;
   }
 
@@ -76,14 +77,20 @@ DesiredMotion<T> desired_motion(const TrajectoryPoint<T>& ref, const ReferenceLi
   }
   // sin and cos of atan2(y, x) are y/r and x/r: θ_d from (σξ̇, σζ̇) with r = ρ, φ_d from (-σ η̇, ρ)
   // with r = |v|. Below the tilt limit ζ̇ ≠ 0, so tan θ_d = ξ̇/ζ̇ is finite.
-  d.stheta_d = sigma * xd / rho;
-  d.ctheta_d = sigma * zd / rho;
+  const T xd_rho = xd / rho, zd_rho = zd / rho;  // the direction in the ξζ plane, |.| <= 1
+  d.stheta_d = sigma * xd_rho;
+  d.ctheta_d = sigma * zd_rho;
   d.ttheta_d = xd / zd;
   d.sphi_d = -sigma * yd / speed;
   d.cphi_d = rho / speed;
-  // E8: θ̇_d = (ξ̈ ζ̇ - ξ̇ ζ̈)/ρ²; E7: φ̇_d = σ[η̇(ξ̇ξ̈ + ζ̇ζ̈) - η̈ρ²]/(ρ (ρ² + η̇²)).
-  d.theta_d_dot = (xdd * zd - xd * zdd) / rho2;
-  d.phi_d_dot = sigma * (yd * (xd * xdd + zd * zdd) - ydd * rho2) / (rho * speed2);
+  // E8: θ̇_d = (ξ̈ ζ̇ - ξ̇ ζ̈)/ρ²; E7: φ̇_d = σ[η̇(ξ̇ξ̈ + ζ̇ζ̈) - η̈ρ²]/(ρ (ρ² + η̇²)). Written with the
+  // direction (ξ̇, ζ̇)/ρ and the planar acceleration ρ̇ = (ξ̇ξ̈ + ζ̇ζ̈)/ρ, so that no product of a
+  // velocity with an acceleration is formed: those overflow a fixed-point format long before the
+  // rates do (a 10 m/s, 10 m/s² reference gives 100), and every scalar takes this one form:
+  //   θ̇_d = (ξ̈ ζ̇/ρ - ζ̈ ξ̇/ρ)/ρ,  φ̇_d = σ(η̇ ρ̇ - η̈ ρ)/|v|² = (-sφ_d ρ̇ - σ η̈ cφ_d)/|v|.
+  const T rho_dot = xd_rho * xdd + zd_rho * zdd;
+  d.theta_d_dot = (xdd * zd_rho - xd_rho * zdd) / rho;
+  d.phi_d_dot = (-d.sphi_d * rho_dot - sigma * ydd * d.cphi_d) / speed;
   // Invert the kinematics (5): θ̇ = q cφ, φ̇ = p + q sφ tθ.
   d.q_d = d.theta_d_dot / d.cphi_d;
   d.p_d = d.phi_d_dot - d.q_d * d.sphi_d * d.ttheta_d;

@@ -71,6 +71,33 @@ template <class T> T sat(T s, T boundary) {
 
 template <class T> T clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
+/// Whether a saturation fed this value. Never in floating point: there an overflow gives an
+/// infinity, which the law's isfinite() checks reject instead. Fixed<F> overloads it.
+template <class T> constexpr bool saturated(T) { return false; }
+
+/// The value without what its past says (Fixed<F>'s sticky flags): for state the controller has
+/// counted. The identity in floating point.
+template <class T> constexpr T without_flags(T x) { return x; }
+
+/// The scalar an integral of T sums in. T itself in floating point; Fixed<F> sums in a finer
+/// format (fixed_math.hpp), because the NITSMC integral's steps, e2·dt, are below its LSB.
+template <class T> struct IntegralOf {
+  using type = T;
+};
+
+/// A limit given in floating point (+inf for none) in the scalar U. A scalar without infinities
+/// takes a limit beyond its range as its largest value, unflagged: nothing it holds can pass that
+/// limit anyway, and a flag here would mark every output the limit touches as saturated.
+template <class U, class T> constexpr U limit_cast(T limit) {
+  if constexpr (std::is_floating_point<U>::value) {
+    return U(limit);
+  } else {
+    if (!(limit < static_cast<T>(U::max()))) return U::max();
+    if (!(limit > static_cast<T>(U::lowest()))) return U::lowest();
+    return U(limit);
+  }
+}
+
 }  // namespace quv::sm
 
 // Fixed<F>'s overloads, declared here so that they precede every law template: the law calls

@@ -21,6 +21,9 @@ struct RunSummary {
   std::array<double, 3> mean_abs_dU_after_100s;  // mean |U(k) - U(k-1)| per control step: chattering
   std::vector<double> settling_s;              // depth only: per step, 2 % band; NaN if it never settles
   unsigned rejected_steps;
+  LawScalar scalar;
+  unsigned saturated_steps;          // steps a fixed-point saturation fed (kCtrlSaturated)
+  unsigned bounded_reference_steps;  // steps whose reference the law's scalar could not hold
 };
 
 inline constexpr double kSteadyFrom_s = 100.0;    // "after the QUV runs stably (approximately 100 s)"

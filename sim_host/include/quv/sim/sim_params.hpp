@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "quv/control/paper_defaults.hpp"
+#include "quv/control/scalar_bridge.hpp"
 #include "quv/control/thruster_params.hpp"
 #include "quv/sim/nav_sensor.hpp"
 #include "quv/sim/ocean_current.hpp"
@@ -15,6 +16,8 @@ struct SimParams {
   ControllerConfig<double> controller = default_controller_config();
   NitsmcGains<double> nitsmc = default_nitsmc_gains();
   BacksteppingGains<double> bsc = default_bsc_gains();
+  // The scalar the law computes in (the plant is always double).
+  LawScalar scalar = LawScalar::Double;
   // |U| the ideal actuators can give (the plant clips to it); +inf for unlimited.
   Wrench<double> actuator_limit = default_actuator_limit();
   // The four thrusters, for runs with --actuators thrusters (docs/allocation.md).
