@@ -1,8 +1,8 @@
 // quv-fixed-replay: flies each paper scenario closed loop with the double law, then steps the double
-// law and the fixed-point laws (Q15.16, Q10.21) on the recorded states side by side. Prints the
-// largest magnitudes the double law's quantities reach (docs/fixed_point.md's range table) and,
-// per format, how far the fixed U is from the double U (issue 7's per-step accuracy), how many
-// steps the fixed law rejected and how many outputs carry a saturation flag.
+// law and the law in Q15.16 (the fixed format quv-sim --scalar fixed flies), Q10.21 and float on the
+// recorded states side by side. Prints the largest magnitudes the double law's quantities reach
+// (docs/fixed_point.md's range table) and, per scalar, how far its U is from the double U (issue
+// 7's per-step accuracy), and how many steps it rejected, saturated in, or had its reference bounded.
 //
 //   build/host/bin/quv-fixed-replay            (about 2 s)
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include "quv/control/backstepping.hpp"
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
+#include "quv/control/scalar_bridge.hpp"
 #include "quv/sim/simulation.hpp"
 
 namespace {
@@ -24,40 +25,24 @@ struct Peak {
   void see(double v) { value = std::max(value, std::fabs(v)); }
 };
 
-template <class T> NavState<T> to(const NavState<double>& x) {
-  return {T(x.xi), T(x.eta), T(x.zeta), T(x.phi), T(x.theta), T(x.u), T(x.v), T(x.w), T(x.p), T(x.q)};
-}
-template <class T> TrajectoryPoint<T> to(const TrajectoryPoint<double>& r) {
-  TrajectoryPoint<T> o;
-  for (int i = 0; i < 3; ++i) {
-    o.pos[i] = T(r.pos[i]);
-    o.vel[i] = T(r.vel[i]);
-    o.acc[i] = T(r.acc[i]);
-  }
-  return o;
-}
-template <class T> NitsmcGains<T> gains(const NitsmcGains<double>& g, NitsmcGains<T>*) { return g.template cast<T>(); }
-template <class T> BacksteppingGains<T> gains(const BacksteppingGains<double>& g, BacksteppingGains<T>*) {
-  return {{T(g.c[0]), T(g.c[1]), T(g.c[2])}};
-}
-
-// One fixed format's law beside the double one over a recorded run.
-template <int F, template <class> class Loop>
+// One scalar's law beside the double one over a recorded run, both through ScalarBridge (positions
+// relative to the reference's, the reference bounded to the scalar's range: what quv-sim --scalar
+// flies). Prints how far its U is from double's, in % of the largest |U| of the double law after
+// 1 s (the start's transient is limited in both), and its saturated, bounded and rejected steps.
+template <class S, template <class> class Loop>
 void compare(const sim::RunResult& run, const sim::SimParams& sp, const typename Loop<double>::Gains& g,
-             double dt_s, const char* label) {
-  using Q = Fixed<F>;
-  TrackingController<double, Loop<double>> law_d(sp.controller, g);
-  TrackingController<Q, Loop<Q>> law_q(sp.controller.template cast<Q>(), gains(g, static_cast<typename Loop<Q>::Gains*>(nullptr)));
+             double dt_s, const char* label, const char* loop) {
+  ScalarBridge<double, Loop> law_d(sp.controller, g);
+  ScalarBridge<S, Loop> law_s(sp.controller, g);
   double worst[3] = {0, 0, 0}, sum2[3] = {0, 0, 0}, range[3] = {0, 0, 0};
-  long n = 0, rejected = 0, flagged = 0;
-  for (const sim::Sample& s : run.samples) {
-    const ControlOutput<double> d = law_d.step(s.nav, s.ref, dt_s);
-    const ControlOutput<Q> q = law_q.step(to<Q>(s.nav), to<Q>(s.ref), Q(dt_s));
+  long n = 0, rejected = 0;
+  for (const sim::Sample& smp : run.samples) {
+    const ControlOutput<double> d = law_d.step(smp.nav, smp.ref, dt_s);
+    const ControlOutput<double> q = law_s.step(smp.nav, smp.ref, dt_s);
     if (!q.ok()) ++rejected;
-    if ((q.U_demand.U1.flags() | q.U_demand.U2.flags() | q.U_demand.U3.flags()) != 0) ++flagged;
-    if (s.t_s < 1.0) continue;  // the start's transient is limited in both
+    if (smp.t_s < 1.0) continue;
     const double a[3] = {d.U.U1, d.U.U2, d.U.U3};
-    const double b[3] = {q.U.U1.to_double(), q.U.U2.to_double(), q.U.U3.to_double()};
+    const double b[3] = {q.U.U1, q.U.U2, q.U.U3};
     for (int i = 0; i < 3; ++i) {
       const double e = std::fabs(a[i] - b[i]);
       worst[i] = std::max(worst[i], e);
@@ -66,13 +51,22 @@ void compare(const sim::RunResult& run, const sim::SimParams& sp, const typename
     }
     ++n;
   }
-  std::printf("  Q%d.%d %-6s rejected %ld, demands flagged %ld;", 31 - F, F, label, rejected, flagged);
+  std::printf("  %-7s %-6s rejected %ld, saturated %u, bounded %u;", label, loop, rejected,
+              law_s.saturated_steps(), law_s.bounded_steps());
   for (int i = 0; i < 3; ++i) {
     const double rms = n ? std::sqrt(sum2[i] / n) : 0.0;
-    std::printf("  U%d max %.3g rms %.3g (%.2f %% / %.2f %% of %.3g)", i + 1, worst[i], rms,
+    std::printf("  U%d max %.3g rms %.3g (%.3f %% / %.3f %% of %.3g)", i + 1, worst[i], rms,
                 range[i] > 0 ? 100 * worst[i] / range[i] : 0.0, range[i] > 0 ? 100 * rms / range[i] : 0.0, range[i]);
   }
   std::printf("\n");
+}
+
+template <template <class> class Loop>
+void compare_all(const sim::RunResult& run, const sim::SimParams& sp, const typename Loop<double>::Gains& g, double dt_s,
+                 const char* loop) {
+  compare<LawFixed, Loop>(run, sp, g, dt_s, "Q15.16", loop);
+  compare<Fixed<21>, Loop>(run, sp, g, dt_s, "Q10.21", loop);
+  compare<float, Loop>(run, sp, g, dt_s, "float", loop);
 }
 
 // The double law's quantities over a recorded run (NITSMC: it has the integrals).
@@ -141,11 +135,9 @@ int main() {
       std::printf("%s, %s (%zu control steps, double closed loop)\n", sc.name, sim::controller_name(kind), run.samples.size());
       if (kind == sim::ControllerKind::Nitsmc) {
         print_ranges(run, sp, dt_s);
-        compare<16, NitsmcInnerLoop>(run, sp, sp.nitsmc, dt_s, "nitsmc");
-        compare<21, NitsmcInnerLoop>(run, sp, sp.nitsmc, dt_s, "nitsmc");
+        compare_all<NitsmcInnerLoop>(run, sp, sp.nitsmc, dt_s, "nitsmc");
       } else {
-        compare<16, BacksteppingInnerLoop>(run, sp, sp.bsc, dt_s, "bsc");
-        compare<21, BacksteppingInnerLoop>(run, sp, sp.bsc, dt_s, "bsc");
+        compare_all<BacksteppingInnerLoop>(run, sp, sp.bsc, dt_s, "bsc");
       }
     }
   }
