@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "quv/control/allocation.hpp"
+#include "quv/control/allocation_bridge.hpp"
 #include "quv/control/backstepping.hpp"
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
@@ -86,6 +87,18 @@ template <class S> AnyLaw law_in(ControllerKind k, const SimParams& p) {
   return ScalarBridge<S, BacksteppingInnerLoop>(p.controller, p.bsc);
 }
 
+using AnyAllocation = std::variant<AllocationIn<double>, AllocationIn<float>, AllocationIn<LawFixed>>;
+
+// The allocation in the law's scalar (allocation_bridge.hpp): the flight controller's, on the MCU.
+AnyAllocation make_allocation(const SimParams& p) {
+  switch (p.scalar) {
+    case LawScalar::Float: return AllocationIn<float>(p.thrusters);
+    case LawScalar::Fixed: return AllocationIn<LawFixed>(p.thrusters);
+    case LawScalar::Double: break;
+  }
+  return AllocationIn<double>(p.thrusters);
+}
+
 AnyLaw make_law(ControllerKind k, const SimParams& p) {
   switch (p.scalar) {
     case LawScalar::Float: return law_in<float>(k, p);
@@ -98,6 +111,7 @@ AnyLaw make_law(ControllerKind k, const SimParams& p) {
 
 RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const RunProgress& progress) {
   AnyLaw controller = make_law(cfg.controller, params);
+  const AnyAllocation allocation = make_allocation(params);
   const Plant plant(params.plant, /*hold_yaw=*/true);
   ActuatedPlant vehicle(plant, cfg.actuators, params.actuator_limit, params.thrusters, initial_state(cfg.scenario),
                         cfg.esc_command_timeout_s);
@@ -123,30 +137,28 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
     const ControlOutput<double> out =
         std::visit([&](auto& c) { return c.step(measured, ref, control_dt); }, controller);
     if (!out.ok()) ++result.rejected_steps;
+    bool saturated = (out.flags & kCtrlSaturated) != 0;
     if (cfg.actuators == ActuatorKind::Ideal) {
       const SaturationSides cut = vehicle.command_wrench(out.U);
       std::visit([&](auto& c) { c.report_saturation(cut); }, controller);
     } else {
       // What the flight controller does on the vehicle: allocate, quantise to the ESC command.
-      const AllocationResult<double> a = allocate(out.U, params.thrusters);
+      const AllocationResult<double> a = std::visit([&](const auto& alloc) { return alloc(out.U); }, allocation);
+      if ((a.flags & kAllocScalarSaturated) != 0) saturated = true;
       int16_t raw[4] = {0, 0, 0, 0};
       if (a.ok())
         for (int i = 0; i < 4; ++i) raw[i] = omega_to_raw(params.thrusters, a.omega[i]);
       vehicle.command_raw(raw);
       std::visit([&](auto& c) { c.report_saturation(a.limited); }, controller);
     }
+    if (saturated) ++result.saturated_steps;
     result.samples.push_back(
         {t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, vehicle.wrench(), out.flags});
     if (k == n_control) break;
     if (progress && k % 1000 == 999) progress(t);
     for (long i = 0; i < per_control; ++i) vehicle.step(cfg.dt_s);
   }
-  std::visit(
-      [&](const auto& c) {
-        result.saturated_steps = c.saturated_steps();
-        result.bounded_reference_steps = c.bounded_steps();
-      },
-      controller);
+  std::visit([&](const auto& c) { result.bounded_reference_steps = c.bounded_steps(); }, controller);
   return result;
 }
 

@@ -13,8 +13,10 @@
 namespace quv::sim {
 namespace {
 
-RunSummary fly(ScenarioKind s, ControllerKind c, LawScalar scalar, double duration_s) {
+RunSummary fly(ScenarioKind s, ControllerKind c, LawScalar scalar, double duration_s,
+               ActuatorKind actuators = ActuatorKind::Ideal) {
   RunConfig cfg;
+  cfg.actuators = actuators;
   cfg.scenario = s;
   cfg.controller = c;
   cfg.dt_s = 0.01;
@@ -26,9 +28,10 @@ RunSummary fly(ScenarioKind s, ControllerKind c, LawScalar scalar, double durati
 
 double largest_abs(const Range& r) { return std::max(std::fabs(r.min), std::fabs(r.max)); }
 
-void expect_bands_of_double(ScenarioKind s, ControllerKind c, LawScalar scalar) {
-  const RunSummary d = fly(s, c, LawScalar::Double, 800.0);
-  const RunSummary q = fly(s, c, scalar, 800.0);
+void expect_bands_of_double(ScenarioKind s, ControllerKind c, LawScalar scalar,
+                            ActuatorKind actuators = ActuatorKind::Ideal) {
+  const RunSummary d = fly(s, c, LawScalar::Double, 800.0, actuators);
+  const RunSummary q = fly(s, c, scalar, 800.0, actuators);
   EXPECT_EQ(q.scalar, scalar);
   EXPECT_EQ(q.rejected_steps, 0u);
   EXPECT_EQ(q.saturated_steps, 0u);
@@ -48,6 +51,13 @@ TEST(LawScalars, FixedHelixHasTheDoubleBands) {
 TEST(LawScalars, FixedAggressiveHasTheDoubleBands) {
   expect_bands_of_double(ScenarioKind::Aggressive, ControllerKind::Nitsmc, LawScalar::Fixed);
   expect_bands_of_double(ScenarioKind::Aggressive, ControllerKind::Bsc, LawScalar::Fixed);
+}
+
+// With the thrusters the allocation runs in the law's scalar too, in top-speed units
+// (allocation_bridge.hpp): the bands, and no saturation, in fixed point as in double.
+TEST(LawScalars, FixedWithThrustersHasTheDoubleBands) {
+  expect_bands_of_double(ScenarioKind::Helix, ControllerKind::Nitsmc, LawScalar::Fixed, ActuatorKind::Thrusters);
+  expect_bands_of_double(ScenarioKind::Aggressive, ControllerKind::Bsc, LawScalar::Fixed, ActuatorKind::Thrusters);
 }
 
 TEST(LawScalars, FloatHelixHasTheDoubleBands) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "quv/control/allocation_bridge.hpp"
 #include "quv/control/backstepping.hpp"
 #include "quv/control/nitsmc.hpp"
 #include "quv/control/paper_defaults.hpp"
@@ -136,6 +137,62 @@ TEST(ScalarBridge, ConvertKeepsEveryField) {
   const NavState<double> xb = quv::convert<double>(quv::convert<LawFixed>(x));
   EXPECT_NEAR(xb.q, x.q, 0.5 / 65536.0);
   EXPECT_NEAR(xb.zeta, x.zeta, 0.5 / 65536.0);
+}
+
+// The allocation in top-speed units (allocation_bridge.hpp) is the SI allocation: in double the
+// speeds agree to rounding, and AllocationIn<double> is allocate() itself.
+TEST(AllocationIn, TopSpeedUnitsAreAChangeOfUnitsOnly) {
+  const quv::ThrusterParams<double> p = quv::default_thrusters();
+  const quv::ThrusterParams<double> n = quv::in_top_speed_units(p);
+  EXPECT_EQ(n.omega_max, 1.0);
+  EXPECT_NEAR(n.C_T_fwd, 6.7 * 9.80665, 1e-9);  // the largest forward thrust, N
+  EXPECT_NEAR(n.C_Q, 1.10, 1e-12);
+  const quv::AllocationIn<double> in_double(p);
+  for (double u1 : {-150.0, -20.0, 0.0, 35.0, 180.0, 300.0})
+    for (double u2 : {-30.0, -4.0, 0.0, 2.5, 40.0})
+      for (double u3 : {-12.0, 0.0, 7.0}) {
+        const quv::Wrench<double> w{u1, u2, u3};
+        const quv::AllocationResult<double> si = quv::allocate(w, p), top = quv::allocate(w, n);
+        const quv::AllocationResult<double> same = in_double(w);
+        ASSERT_EQ(si.flags, top.flags);
+        ASSERT_EQ(si.flags, same.flags);
+        for (int i = 0; i < 4; ++i) {
+          EXPECT_NEAR(top.omega[i] * p.omega_max, si.omega[i], 1e-9 * p.omega_max);
+          EXPECT_EQ(same.omega[i], si.omega[i]);
+        }
+      }
+}
+
+// In Q15.16 the speeds ω̂ come out within a few LSB, except near zero thrust, where ω̂ = sqrt(x̂)
+// turns a few LSB of x̂ into sqrt(2^-15) = 0.0055 of Ω_max (2.3 rad/s): the test holds the speeds
+// to the square root's Hölder bound from the thrusts. The thrusts are recomputed from the rounded
+// speeds and each is held within what the ESC can tell apart anyway: one RawCommand step at full thrust,
+// 2 F / 8191 = 0.016 N (measured: 0.009 N, 4.5 LSB of ω̂). U1 sums four, U3 four times d = 0.21 m.
+// Saturating demands give the same flags and the same cut sides.
+TEST(AllocationIn, FixedPointAllocatesAsDouble) {
+  const quv::ThrusterParams<double> p = quv::default_thrusters();
+  const quv::AllocationIn<LawFixed> in_fixed(p);
+  int n = 0;
+  for (double u1 = -220.0; u1 <= 280.0; u1 += 23.0)
+    for (double u2 = -45.0; u2 <= 45.0; u2 += 6.5)
+      for (double u3 = -40.0; u3 <= 40.0; u3 += 9.0) {
+        const quv::Wrench<double> w{u1, u2, u3};
+        const quv::AllocationResult<double> d = quv::allocate(w, p), q = in_fixed(w);
+        ASSERT_EQ(q.flags & quv::kAllocScalarSaturated, 0u) << u1 << " " << u2 << " " << u3;
+        ASSERT_EQ(q.flags, d.flags) << u1 << " " << u2 << " " << u3;
+        EXPECT_EQ(q.limited.U1, d.limited.U1);
+        const double raw_step_N = 2.0 * p.max_forward_thrust() / p.raw_max;
+        for (int i = 0; i < 4; ++i) {
+          EXPECT_NEAR(q.thrust[i], d.thrust[i], raw_step_N) << i;
+          // |sqrt a - sqrt b| <= sqrt|a - b|: the speed follows from the thrust, plus its rounding.
+          const double dx = std::fabs(q.thrust[i] - d.thrust[i]) / p.max_reverse_thrust();
+          EXPECT_LE(std::fabs(q.omega[i] - d.omega[i]) / p.omega_max, std::sqrt(dx) + 2.0 / 65536.0) << i;
+        }
+        EXPECT_NEAR(q.achieved.U1, d.achieved.U1, 4 * raw_step_N);
+        EXPECT_NEAR(q.achieved.U3, d.achieved.U3, 4 * p.lever() * raw_step_N);
+        ++n;
+      }
+  EXPECT_GT(n, 2000);
 }
 
 }  // namespace

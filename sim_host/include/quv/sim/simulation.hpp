@@ -38,7 +38,7 @@ struct Sample {
 struct RunResult {
   std::vector<Sample> samples;  // up to the divergence, if there was one
   unsigned rejected_steps = 0;  // control steps the controller refused (flagged, zero output)
-  unsigned saturated_steps = 0;  // steps a saturation of the law's scalar fed (fixed point only)
+  unsigned saturated_steps = 0;  // steps a saturation of the law's or the allocation's scalar fed (fixed point only)
   unsigned bounded_reference_steps = 0;  // steps whose reference the law's scalar could not hold
   LawScalar scalar = LawScalar::Double;  // what the law computed in
   double diverged_at_s = -1.0;  // when the plant's state left the finite, physical range (-1: never)
