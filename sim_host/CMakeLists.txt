@@ -7,6 +7,7 @@ add_library(quv_sim STATIC
   src/metrics.cpp
   src/params_json.cpp
   src/outer_law_names.cpp
+  src/yaw_options.cpp
   src/run_output.cpp
   src/replay.cpp
   src/csv_columns.cpp

@@ -15,6 +15,7 @@
 #include "quv/sim/campaign_json.hpp"
 #include "quv/sim/campaign_summary.hpp"
 #include "quv/sim/outer_law_names.hpp"
+#include "quv/sim/yaw_options.hpp"
 #include "quv/sim/params_json.hpp"
 #include "quv/sim/run_output.hpp"
 
@@ -153,6 +154,9 @@ void add_campaign_commands(CLI::App& app, CampaignOptions& c, MergeOptions& m) {
   c.cmd->add_option("--actuators", c.actuators, "thrusters | ideal")->capture_default_str();
   c.cmd->add_option("--outer-law", c.outer_law, "outer law of both controllers: " + outer_law_names() +
                                                      " (default: the parameter file's, paper)");
+  c.cmd->add_option("--yaw", c.yaw, "held | free (then each run also draws the propellers' C_Q mismatch)")
+      ->capture_default_str();
+  c.cmd->add_option("--heading", c.heading, "on | off: the heading loop on a free yaw (default: the parameter file's)");
   c.cmd->add_flag("--no-plots", c.no_plots, "write the JSON and Markdown only");
 
   m.cmd = app.add_subcommand("campaign-merge", "join the parts of a sharded campaign into campaign.json and summary.md");
@@ -188,6 +192,7 @@ int run_campaign_command(const CampaignOptions& c) {
   if (!(c.current_max_m_s >= 0 && c.current_max_m_s <= 5))
     return fail(kExitBadInput, "--current-max must be a speed from 0 to 5 m/s");
   s.current_max_m_s = c.current_max_m_s;
+  if (std::string err = parse_yaw_option(c.yaw, s.yaw_free); !err.empty()) return fail(kExitBadInput, err);
   if (std::string err = validate(run_config(s, ControllerKind::Nitsmc)); !err.empty()) return fail(kExitBadInput, err);
   if (!std::isfinite(c.steady_from_s) || c.steady_from_s < 0 || !(c.steady_from_s < c.duration_s))
     return fail(kExitBadInput, "--steady-from must be a time >= 0 before the end of the run (--duration)");
@@ -195,6 +200,7 @@ int run_campaign_command(const CampaignOptions& c) {
   if (!c.params_file.empty())
     if (std::string err = load_params_file(c.params_file, base); !err.empty()) return fail(kExitBadInput, err);
   if (std::string err = apply_outer_law_option(c.outer_law, base); !err.empty()) return fail(kExitBadInput, err);
+  if (std::string err = apply_heading_option(c.heading, base); !err.empty()) return fail(kExitBadInput, err);
   if (std::string err = make_dir(c.out_dir); !err.empty()) return fail(kExitRunError, err);
 
   const int mine = shard_n > 0 ? (s.runs - shard_k + shard_n) / shard_n : s.runs;

@@ -21,6 +21,8 @@ struct CampaignOptions {
   std::string params_file;
   std::string actuators = "thrusters";
   std::string outer_law;  // empty: the parameter file's
+  std::string yaw = "held";
+  std::string heading;    // empty: the parameter file's
   bool no_plots = false;
 };
 

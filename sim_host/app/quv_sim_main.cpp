@@ -14,6 +14,7 @@
 #include "quv/cli/cli_support.hpp"
 #include "quv/sim/metrics.hpp"
 #include "quv/sim/outer_law_names.hpp"
+#include "quv/sim/yaw_options.hpp"
 #include "quv/sim/paper_report.hpp"
 #include "quv/sim/params_json.hpp"
 #include "quv/sim/replay.hpp"
@@ -51,6 +52,8 @@ struct CommonOptions {
   double control_hz = 100.0;
   std::string actuators = "ideal";
   std::string outer_law;  // empty: the parameter file's (the paper's by default)
+  std::string yaw = "held";
+  std::string heading;    // empty: the parameter file's (off by default)
   bool no_plots = false;
 };
 
@@ -65,6 +68,9 @@ void add_common(CLI::App* cmd, CommonOptions& o, bool with_scenario_default) {
   cmd->add_option("--actuators", o.actuators, "ideal (U acts directly, as in the paper) | thrusters (allocation, ESC, motors)")
       ->capture_default_str();
   cmd->add_option("--outer-law", o.outer_law, "outer law: " + outer_law_names() + " (default: the parameter file's, paper)");
+  cmd->add_option("--yaw", o.yaw, "held (psi = r = 0, as in the paper) | free (6-DOF yaw, the propellers' reaction torques)")
+      ->capture_default_str();
+  cmd->add_option("--heading", o.heading, "on | off: the heading loop on a free yaw (default: the parameter file's, off)");
   cmd->add_flag("--no-plots", o.no_plots, "write the CSV and JSON only");
 }
 
@@ -80,9 +86,11 @@ std::string prepare(const CommonOptions& o, const std::string& controller, RunCo
   cfg.duration_s = o.duration_s;
   cfg.dt_s = o.dt_s;
   cfg.control_hz = o.control_hz;
+  if (std::string err = parse_yaw_option(o.yaw, cfg.yaw_free); !err.empty()) return err;
   if (std::string err = validate(cfg); !err.empty()) return err;
   if (!o.params_file.empty())
     if (std::string err = load_params_file(o.params_file, params); !err.empty()) return err;
+  if (std::string err = apply_heading_option(o.heading, params); !err.empty()) return err;
   return apply_outer_law_option(o.outer_law, params);
 }
 

@@ -39,8 +39,12 @@ void ActuatedPlant::command_raw(const int16_t raw[4]) { thrusters_.command_raw(r
 
 Wrench<double> ActuatedPlant::wrench() const { return kind_ == ActuatorKind::Ideal ? ideal_ : thrusters_.wrench(); }
 
+double ActuatedPlant::yaw_moment() const { return kind_ == ActuatorKind::Ideal ? ideal_yaw_ : thrusters_.yaw_moment(); }
+
 void ActuatedPlant::step(double dt_s) {
-  const Vec6 tau = wrench_to_tau(wrench());
+  Vec6 tau = wrench_to_tau(wrench());
+  // A held yaw ignores it anyway; leaving it out there keeps those runs' arithmetic as it was.
+  if (!plant_.holds_yaw()) tau(5) = yaw_moment();
   if (current_.still()) {
     state_.x = rk4_step([&](const Vec12& x) { return plant_.derivative(x, tau); }, state_.x, dt_s);
   } else {

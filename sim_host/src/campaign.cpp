@@ -32,6 +32,9 @@ RunConditions draw_conditions(const CampaignSettings& s, int index) {
   c.nav_rate_rad_s = s.nav_rate_max_rad_s * r.uniform();
   c.nav_bias_m = s.nav_bias_max_m * r.uniform();
   c.delay_s = s.delay_max_s * r.uniform();
+  // Last, and only with free yaw: a yaw-held campaign draws exactly what it drew before.
+  c.yaw_free = s.yaw_free;
+  for (double& k : c.C_Q_factor) k = s.yaw_free ? 1.0 + s.C_Q_spread * (2.0 * r.uniform() - 1.0) : 1.0;
   return c;
 }
 
@@ -48,6 +51,7 @@ SimParams apply_conditions(const SimParams& base, const RunConditions& c) {
   n.noise.seed = c.seed;
   n.bias_position_m = c.nav_bias_m;
   n.delay_s = c.delay_s;
+  p.C_Q_mismatch = c.C_Q_factor;
   return p;
 }
 
@@ -59,6 +63,7 @@ RunConfig run_config(const CampaignSettings& s, ControllerKind k) {
   cfg.dt_s = s.dt_s;
   cfg.control_hz = s.control_hz;
   cfg.actuators = s.actuators;
+  cfg.yaw_free = s.yaw_free;
   return cfg;
 }
 
@@ -70,6 +75,7 @@ ControllerOutcome fly(const CampaignSettings& s, const SimParams& params, Contro
   o.rejected_steps = run.rejected_steps;
   o.peak_abs_U = sum.peak_abs_U;
   o.chattering = sum.mean_abs_dU_after_100s;
+  o.psi_abs_max_rad = sum.psi_abs_max;
   o.lost = run.diverged();
   for (int i = 0; i < 3; ++i) {
     const Range& b = sum.error_band_after_100s[i];

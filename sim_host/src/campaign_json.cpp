@@ -24,7 +24,7 @@ json outcome_to_json(const ControllerOutcome& o) {
 }  // namespace
 
 json settings_to_json(const CampaignSettings& s, const SimParams& base) {
-  return {{"runs", s.runs},
+  json doc = {{"runs", s.runs},
           {"seed", s.seed},
           {"scenario", scenario_name(s.scenario)},
           {"duration_s", s.duration_s},
@@ -44,6 +44,11 @@ json settings_to_json(const CampaignSettings& s, const SimParams& base) {
             {"nav_bias_m", {0, s.nav_bias_max_m}},
             {"delay_s", {0, s.delay_max_s}}}},
           {"base_params", params_to_json(base)}};
+  if (s.yaw_free) {  // a yaw-held campaign's JSON stays as it was
+    doc["yaw"] = "free";
+    doc["ranges"]["C_Q_factor"] = {1 - s.C_Q_spread, 1 + s.C_Q_spread};
+  }
+  return doc;
 }
 
 json run_to_json(const CampaignRun& r) {
@@ -64,6 +69,10 @@ json run_to_json(const CampaignRun& r) {
                 {"nav_bias_m", c.nav_bias_m},
                 {"delay_s", c.delay_s}}}};
   for (int k = 0; k < 2; ++k) doc[controller_name(kCampaignControllers[k])] = outcome_to_json(r.outcome[k]);
+  if (c.yaw_free) {
+    doc["conditions"]["C_Q_factor"] = c.C_Q_factor;
+    for (int k = 0; k < 2; ++k) doc[controller_name(kCampaignControllers[k])]["psi_abs_max_rad"] = r.outcome[k].psi_abs_max_rad;
+  }
   return doc;
 }
 

@@ -66,6 +66,9 @@ RunSummary summarize(ScenarioKind scenario, const RunResult& run, double steady_
       eta_inside = true;
       eta_inside_from = s.t_s;
     }
+    sum.psi_abs_max = std::max(sum.psi_abs_max, std::fabs(s.psi));
+    if (s.t_s >= steady_from_s) sum.psi_abs_max_after_100s = std::max(sum.psi_abs_max_after_100s, std::fabs(s.psi));
+    sum.r_abs_max = std::max(sum.r_abs_max, std::fabs(s.r));
     widen(sum.phi_range, s.nav.phi);
     widen(sum.theta_range, s.nav.theta);
     sum.peak_abs_U[0] = std::max(sum.peak_abs_U[0], std::fabs(s.U.U1));

@@ -176,7 +176,20 @@ std::string apply_params(const json& doc, SimParams& out) {
                                {{"c_w", &p.bsc.c[0], kPositive}, {"c_p", &p.bsc.c[1], kPositive},
                                 {"c_q", &p.bsc.c[2], kPositive}});
           }},
-         {"output_limit", [&](const json& lj) { return read_object(lj, "controller.output_limit", limit_fields(c.output_limit)); }}});
+         {"output_limit", [&](const json& lj) { return read_object(lj, "controller.output_limit", limit_fields(c.output_limit)); }},
+         {"heading",
+          [&](const json& hj) {
+            HeadingGains<double>& h = p.heading;
+            return read_object(hj, "controller.heading",
+                               {{"k_psi_rad_s", &h.k_psi, kPositive},
+                                {"k_r_rad_s", &h.k_r, kPositive},
+                                {"psi_d_rad", &h.psi_d, Rule{[](double x) { return std::fabs(x) <= M_PI; }, "in [-pi, pi]"}}},
+                               {{"hold", [&](const json& bj) -> std::string {
+                                  if (!bj.is_boolean()) return "controller.heading.hold must be true or false";
+                                  p.heading_hold = bj.get<bool>();
+                                  return "";
+                                }}});
+          }}});
   };
   const std::string err = read_object(
       doc, "", {},
@@ -198,7 +211,20 @@ std::string apply_params(const json& doc, SimParams& out) {
                               {"C_Q", &t.C_Q, kNonNegative},
                               {"b", &t.b, kPositive},
                               {"omega_max_rad_s", &t.omega_max, kPositive},
-                              {"tau_m_s", &t.tau_m, kNonNegative}});
+                              {"tau_m_s", &t.tau_m, kNonNegative}},
+                             {{"C_Q_mismatch", [&](const json& mj) -> std::string {
+                                // Factors on each propeller's reaction torque (the plant's; the
+                                // allocation keeps the nominal C_Q).
+                                if (!mj.is_array() || mj.size() != 4)
+                                  return "thrusters.C_Q_mismatch must be an array of 4 numbers (M1..M4)";
+                                for (size_t i = 0; i < 4; ++i) {
+                                  if (!mj[i].is_number() || !std::isfinite(mj[i].get<double>()) ||
+                                      !(mj[i].get<double>() > 0.0 && mj[i].get<double>() <= 10.0))
+                                    return "thrusters.C_Q_mismatch[" + std::to_string(i) + "] must be a number in (0, 10]";
+                                  p.C_Q_mismatch[i] = mj[i].get<double>();
+                                }
+                                return "";
+                              }}});
         }},
        {"current",
         [&](const json& cj) {
@@ -299,7 +325,12 @@ json params_to_json(const SimParams& p) {
             {"output_limit", limit_json(c.output_limit)},
             {"max_attitude_rad", c.max_attitude},
             {"min_planar_speed_m_s", c.reference.min_planar_speed},
-            {"max_tilt_rad", c.reference.max_tilt}}},
+            {"max_tilt_rad", c.reference.max_tilt},
+            {"heading",
+             {{"hold", p.heading_hold},
+              {"k_psi_rad_s", p.heading.k_psi},
+              {"k_r_rad_s", p.heading.k_r},
+              {"psi_d_rad", p.heading.psi_d}}}}},
           {"actuators", {{"limit", limit_json(p.actuator_limit)}}},
           {"thrusters",
            {{"C_T_fwd", p.thrusters.C_T_fwd},
@@ -307,7 +338,8 @@ json params_to_json(const SimParams& p) {
             {"C_Q", p.thrusters.C_Q},
             {"b", p.thrusters.b},
             {"omega_max_rad_s", p.thrusters.omega_max},
-            {"tau_m_s", p.thrusters.tau_m}}},
+            {"tau_m_s", p.thrusters.tau_m},
+            {"C_Q_mismatch", p.C_Q_mismatch}}},
           {"current",
            {{"mean_m_s", {{"xi", p.current.mean_m_s[0]}, {"eta", p.current.mean_m_s[1]}, {"zeta", p.current.mean_m_s[2]}}},
             {"amplitude_m_s",

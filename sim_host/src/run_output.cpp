@@ -11,6 +11,8 @@ using nlohmann::json;
 const char* const kTrajectoryCsvHeader =
     "t,xi,eta,zeta,phi,theta,u,v,w,p,q,xi_d,eta_d,zeta_d,phi_d,theta_d,w_d,U1,U2,U3,flags";
 
+const char* const kTrajectoryYawColumns = ",psi,r,N";
+
 char* put_trajectory_row(char* out, const Sample& s) {
   const NavState<double>& n = s.nav;
   const double v[20] = {s.t_s,        n.xi,         n.eta,        n.zeta,  n.phi,     n.theta, n.u,
@@ -28,8 +30,22 @@ char* put_trajectory_row(char* out, const Sample& s) {
 std::string write_trajectory_csv(const std::string& path, const RunResult& run) {
   CsvWriter csv(path);
   if (!csv.ok()) return "cannot write " + path;
-  csv.line(kTrajectoryCsvHeader);
-  for (const Sample& s : run.samples) csv.commit(put_trajectory_row(csv.reserve(kMaxTrajectoryRowChars), s));
+  if (!run.yaw_free) {  // the default header and rows, unchanged
+    csv.line(kTrajectoryCsvHeader);
+    for (const Sample& s : run.samples) csv.commit(put_trajectory_row(csv.reserve(kMaxTrajectoryRowChars), s));
+    return csv.finish();
+  }
+  csv.line((std::string(kTrajectoryCsvHeader) + kTrajectoryYawColumns).c_str());
+  for (const Sample& s : run.samples) {
+    char* const start = csv.reserve(kMaxTrajectoryRowChars + 3 * (kMaxNumberChars + 1));
+    char* out = put_trajectory_row(start, s) - 1;  // over its newline
+    for (double x : {s.psi, s.r, s.N}) {
+      *out++ = ',';
+      out = put_number(out, x);
+    }
+    *out++ = '\n';
+    csv.commit(out);
+  }
   return csv.finish();
 }
 
@@ -61,6 +77,12 @@ json summary_to_json(const RunConfig& cfg, const RunSummary& s) {
                json::array({number(s.mean_abs_dU_after_100s[0]), number(s.mean_abs_dU_after_100s[1]),
                             number(s.mean_abs_dU_after_100s[2])})},
               {"rejected_control_steps", s.rejected_steps}};
+  if (cfg.yaw_free) {
+    doc["yaw"] = "free";
+    doc["psi_abs_max"] = number(s.psi_abs_max);
+    doc["psi_abs_max_after_100s"] = number(s.psi_abs_max_after_100s);
+    doc["r_abs_max"] = number(s.r_abs_max);
+  }
   if (cfg.scenario == ScenarioKind::Depth) {
     json st = json::array();
     for (double x : s.settling_s) st.push_back(number(x));

@@ -9,7 +9,9 @@
 #include "quv/control/allocation.hpp"
 #include "quv/control/backstepping.hpp"
 #include "quv/control/controller.hpp"
+#include "quv/control/heading_loop.hpp"
 #include "quv/control/nitsmc.hpp"
+#include "quv/control/yaw_allocation.hpp"
 #include "quv/sim/nav_sensor.hpp"
 #include "quv/sim/plant.hpp"
 
@@ -80,10 +82,13 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
   std::variant<Nitsmc, Bsc> controller =
       cfg.controller == ControllerKind::Nitsmc ? std::variant<Nitsmc, Bsc>(Nitsmc(params.controller, params.nitsmc))
                                                : std::variant<Nitsmc, Bsc>(Bsc(params.controller, params.bsc));
-  const Plant plant(params.plant, /*hold_yaw=*/true);
+  const Plant plant(params.plant, /*hold_yaw=*/!cfg.yaw_free);
   ActuatedPlant vehicle(plant, cfg.actuators, params.actuator_limit, params.thrusters, initial_state(cfg.scenario),
                         cfg.esc_command_timeout_s);
   vehicle.set_current(params.current);
+  vehicle.set_torque_factors(params.C_Q_mismatch.data());
+  // The heading loop flies only a vehicle that can yaw; the paper's runs never reach it.
+  const bool heading = cfg.yaw_free && params.heading_hold;
 
   const long per_control = steps_per_control(cfg);
   const double control_dt = per_control * cfg.dt_s;
@@ -91,6 +96,7 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
 
   NavSensor sensor(params.navigation, control_dt);
   RunResult result;
+  result.yaw_free = cfg.yaw_free;
   result.samples.reserve(static_cast<size_t>(n_control) + 1);
   for (long k = 0; k <= n_control; ++k) {
     const double t = k * control_dt;
@@ -104,20 +110,25 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
     const ControlOutput<double> out =
         std::visit([&](auto& c) { return c.step(measured, ref, control_dt); }, controller);
     if (!out.ok()) ++result.rejected_steps;
+    // ψ and r from the truth: the navigation model (nav_sensor.hpp) does not cover them yet.
+    const YawState<double> yaw{vehicle.state().x(5), vehicle.state().x(11)};
+    const double N_d =
+        heading && out.ok() ? heading_moment(params.heading, params.controller.model, measured, yaw) : 0.0;
     if (cfg.actuators == ActuatorKind::Ideal) {
       const SaturationSides cut = vehicle.command_wrench(out.U);
+      vehicle.command_yaw(N_d);
       std::visit([&](auto& c) { c.report_saturation(cut); }, controller);
     } else {
       // What the flight controller does on the vehicle: allocate, quantise to the ESC command.
-      const AllocationResult<double> a = allocate(out.U, params.thrusters);
+      const AllocationResult<double> a = allocate(out.U, N_d, params.thrusters);
       int16_t raw[4] = {0, 0, 0, 0};
       if (a.ok())
         for (int i = 0; i < 4; ++i) raw[i] = omega_to_raw(params.thrusters, a.omega[i]);
       vehicle.command_raw(raw);
       std::visit([&](auto& c) { c.report_saturation(a.limited); }, controller);
     }
-    result.samples.push_back(
-        {t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, vehicle.wrench(), out.flags});
+    result.samples.push_back({t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, vehicle.wrench(),
+                              out.flags, yaw.psi, yaw.r, vehicle.yaw_moment()});
     if (k == n_control) break;
     if (progress && k % 1000 == 999) progress(t);
     for (long i = 0; i < per_control; ++i) vehicle.step(cfg.dt_s);

@@ -64,7 +64,22 @@ void Thrusters::reset() {
   live_ = false;
 }
 
-PropellerWrench<double> Thrusters::forward() const { return forward_from_speed(p_, omega_); }
+PropellerWrench<double> Thrusters::forward() const {
+  PropellerWrench<double> w = forward_from_speed(p_, omega_);
+  if (torque_matched_) return w;
+  double n = 0.0;  // N = C_Q Σ σ_i k_i Ω_i|Ω_i|
+  for (int i = 0; i < kCount; ++i) n += kPropYawSign[i] * torque_factor_[i] * omega_[i] * std::fabs(omega_[i]);
+  w.N = p_.C_Q * n;
+  return w;
+}
+
+void Thrusters::set_torque_factors(const double factor[kCount]) {
+  torque_matched_ = true;
+  for (int i = 0; i < kCount; ++i) {
+    torque_factor_[i] = factor[i];
+    if (factor[i] != 1.0) torque_matched_ = false;
+  }
+}
 
 double Thrusters::thrust(int i) const { return thrust_from_speed(p_, omega_[i]); }
 

@@ -102,6 +102,11 @@ expect_error "unknown actuators 'magic'" campaign --actuators magic --no-plots
 expect_error "unknown outer law 'pid' (expected one of paper, flatness)" run --scenario helix --outer-law pid --no-plots
 expect_error "unknown outer law 'Paper' (expected one of paper, flatness)" compare --scenario helix --outer-law Paper --no-plots
 expect_error "unknown outer law 'flat' (expected one of paper, flatness)" campaign --outer-law flat --runs 1 --no-plots
+expect_error "unknown yaw 'loose' (expected held or free)" run --scenario helix --yaw loose --no-plots
+expect_error "unknown yaw 'Free' (expected held or free)" compare --scenario helix --yaw Free --no-plots
+expect_error "unknown yaw 'on' (expected held or free)" campaign --yaw on --runs 1 --no-plots
+expect_error "unknown heading 'yes' (expected on or off)" run --scenario helix --yaw free --heading yes --no-plots
+expect_error "unknown heading '1' (expected on or off)" campaign --heading 1 --runs 1 --no-plots
 printf '{"controller": {"outer_law": "fast"}}' >"$work/law.json"
 expect_error "controller.outer_law must be one of paper, flatness" run --scenario helix --params "$work/law.json" --no-plots
 printf '{"controller": {"flatness": {"max_offset_rad": 2}}}' >"$work/offset.json"

@@ -8,6 +8,7 @@ quv_test(test_sim_host unit
   test_simulation.cpp
 )
 quv_test(test_thrusters unit test_thrusters.cpp)
+quv_test(test_yaw unit test_yaw.cpp)
 
 # The public functions of sim_host one by one, each against values worked out in the test.
 quv_test(test_metrics unit test_metrics.cpp)

@@ -197,7 +197,9 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
                          {"max_current_m_s", 1.0},
                          {"max_current_rate_m_s2", 0.03},
                          {"max_offset_rad", 0.15},
-                         {"max_tilt_rad", 1.1}}}}},
+                         {"max_tilt_rad", 1.1}}},
+                       // The heading loop, off (docs/control.md, "Heading hold").
+                       {"heading", {{"hold", false}, {"k_psi_rad_s", 1.0}, {"k_r_rad_s", 5.0}, {"psi_d_rad", 0.0}}}}},
                      {"actuators", {{"limit", limit}}},
                      // T200 at 20 V (docs/allocation.md): 3900 rev/min, 6.7 / 5.05 kgf, 1.10 N m, b = 0.30 m.
                      {"thrusters",
@@ -206,7 +208,8 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
                        {"C_Q", 1.10 / std::pow(3900.0 * 2.0 * M_PI / 60.0, 2)},
                        {"b", 0.30},
                        {"omega_max_rad_s", 3900.0 * 2.0 * M_PI / 60.0},
-                       {"tau_m_s", 0.05}}},
+                       {"tau_m_s", 0.05},
+                       {"C_Q_mismatch", {1.0, 1.0, 1.0, 1.0}}}},  // the plant's propellers matched
                      // Still water (sim_host/ocean_current.hpp).
                      {"current",
                       {{"mean_m_s", {{"xi", 0.0}, {"eta", 0.0}, {"zeta", 0.0}}},
@@ -225,7 +228,13 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
       EXPECT_EQ(doc[key], value) << key;
       continue;
     }
-    for (const auto& [k, v] : value.items()) EXPECT_NEAR(doc[key][k].get<double>(), v.get<double>(), 1e-12 * std::fabs(v.get<double>())) << k;
+    for (const auto& [k, v] : value.items()) {
+      if (v.is_array()) {
+        EXPECT_EQ(doc[key][k], v) << k;
+        continue;
+      }
+      EXPECT_NEAR(doc[key][k].get<double>(), v.get<double>(), 1e-12 * std::fabs(v.get<double>())) << k;
+    }
   }
 }
 

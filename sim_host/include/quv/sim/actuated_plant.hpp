@@ -26,14 +26,21 @@ class ActuatedPlant {
   /// Ideal actuators: the wrench to apply, clipped to the limit (ignored with thrusters). Returns
   /// the channels the limit cut, for the law's anti-windup (none with thrusters).
   SaturationSides command_wrench(const Wrench<double>& U);
+  /// Ideal actuators: the yaw moment to apply, N m (an ideal fourth channel; ignored with
+  /// thrusters, whose yaw comes from their speeds). Only a plant with free yaw feels it.
+  void command_yaw(double N) { ideal_yaw_ = N; }
   /// Thrusters: the ESC RawCommand per propeller (ignored with ideal actuators).
   void command_raw(const int16_t raw[4]);
+  /// Thrusters: propeller i's reaction torque is factor[i] times the nominal one.
+  void set_torque_factors(const double factor[4]) { thrusters_.set_torque_factors(factor); }
   /// Advances by dt_s: the plant sees the wrench of the actuators at the start of the step
   /// (held over it, RK4), then the motors follow their commands for the same dt_s.
   void step(double dt_s);
 
   /// What the actuators produce now.
   Wrench<double> wrench() const;
+  /// The yaw moment they produce now, N m (the thrusters' reaction torques, or the ideal one).
+  double yaw_moment() const;
   NavState<double> nav() const { return state_.nav(); }
   const PlantState& state() const { return state_; }
   const Thrusters& thrusters() const { return thrusters_; }
@@ -50,6 +57,7 @@ class ActuatedPlant {
   ActuatorKind kind_;
   Wrench<double> limit_;
   Wrench<double> ideal_{0, 0, 0};
+  double ideal_yaw_ = 0.0;
   Thrusters thrusters_;
   PlantState state_;
   OceanCurrentParams current_{};

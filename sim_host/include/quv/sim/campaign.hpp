@@ -37,6 +37,10 @@ struct CampaignSettings {
   double nav_rate_max_rad_s = 0.002;
   double nav_bias_max_m = 0.05;        // settled standard deviation of the wandering bias (60 s)
   double delay_max_s = 0.05;           // navigation delay (rounded to whole control periods)
+  // Free yaw (off: ψ = r = 0 as in the paper). With it each run also draws the four propellers'
+  // reaction-torque factors in [1 - C_Q_spread, 1 + C_Q_spread], after every other draw.
+  bool yaw_free = false;
+  double C_Q_spread = 0.10;
 };
 
 /// The conditions of one run.
@@ -46,6 +50,8 @@ struct RunConditions {
   double current_speed_m_s, current_direction_rad;
   double nav_position_m, nav_attitude_rad, nav_velocity_m_s, nav_rate_rad_s, nav_bias_m;
   double delay_s;
+  std::array<double, 4> C_Q_factor;  // all 1 unless the yaw is free
+  bool yaw_free;
 };
 
 /// Run i's seed: a function of (seed, i) only, below 2^53.
@@ -64,6 +70,7 @@ struct ControllerOutcome {
   std::array<double, 3> chattering;        // mean |ΔU| per control step after steady_from_s
   double diverged_at_s;                    // -1: never
   unsigned rejected_steps;
+  double psi_abs_max_rad;  // whole run (0 when yaw is held)
   bool lost;
 };
 inline constexpr ControllerKind kCampaignControllers[2] = {ControllerKind::Nitsmc, ControllerKind::Bsc};

@@ -21,6 +21,8 @@ struct RunSummary {
   std::array<double, 3> mean_abs_dU_after_100s;  // mean |U(k) - U(k-1)| per control step: chattering
   std::vector<double> settling_s;              // depth only: per step, 2 % band; NaN if it never settles
   unsigned rejected_steps;
+  // Yaw (zero when it is held): max |ψ| over the run and after 100 s, max |r| over the run.
+  double psi_abs_max, psi_abs_max_after_100s, r_abs_max;
 };
 
 inline constexpr double kSteadyFrom_s = 100.0;    // "after the QUV runs stably (approximately 100 s)"

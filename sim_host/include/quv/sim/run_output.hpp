@@ -13,6 +13,8 @@ namespace quv::sim {
 
 /// Header of trajectory.csv (SI units; flags are the controller's ControlFlag bits).
 extern const char* const kTrajectoryCsvHeader;
+/// What a run with free yaw adds to each row: ψ (rad), r (rad/s), the actuators' yaw moment (N m).
+extern const char* const kTrajectoryYawColumns;
 
 /// The most characters put_trajectory_row writes: 20 numbers, the flags, separators, newline.
 inline constexpr std::size_t kMaxTrajectoryRowChars = 20 * (kMaxNumberChars + 1) + kMaxCountChars + 1;

@@ -23,6 +23,7 @@ struct RunConfig {
   double control_hz = 100.0;
   ActuatorKind actuators = ActuatorKind::Ideal;
   double esc_command_timeout_s = kEscCommandTimeout_s;  // thrusters: the ESCs stop after this (0: never)
+  bool yaw_free = false;  // the plant's ψ, r evolve (6-DOF) instead of being held at zero
 };
 
 /// One row of the log, taken at each control step (the U is the one held until the next).
@@ -33,11 +34,14 @@ struct Sample {
   double phi_d, theta_d, w_d;
   Wrench<double> U;
   unsigned flags;
+  double psi = 0.0, r = 0.0;  // the plant's yaw and yaw rate (zero when yaw is held)
+  double N = 0.0;             // the actuators' yaw moment, N m
 };
 
 struct RunResult {
   std::vector<Sample> samples;  // up to the divergence, if there was one
   unsigned rejected_steps = 0;  // control steps the controller refused (flagged, zero output)
+  bool yaw_free = false;        // the run's plant had free yaw (the CSV then has psi, r, N)
   double diverged_at_s = -1.0;  // when the plant's state left the finite, physical range (-1: never)
   bool diverged() const { return diverged_at_s >= 0.0; }
 };

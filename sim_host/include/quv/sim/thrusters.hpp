@@ -53,9 +53,14 @@ class Thrusters {
 
   /// U1, U2, U3 of the current speeds.
   Wrench<double> wrench() const { return forward().U; }
-  /// Yaw moment of the current speeds (the plant holds yaw, so this is for completeness).
+  /// Yaw moment of the current speeds, with each propeller's own torque coefficient (the plant
+  /// feels it when its yaw is free).
   double yaw_moment() const { return forward().N; }
   PropellerWrench<double> forward() const;
+  /// Propeller i's reaction torque is factor[i] times the nominal C_Q Ω|Ω| from now on (a real
+  /// set of four never matches exactly; all 1 by default, the allocation's model).
+  void set_torque_factors(const double factor[kCount]);
+  double torque_factor(int i) const { return torque_factor_[i]; }
 
   double speed(int i) const { return omega_[i]; }             // rad/s
   double commanded_speed(int i) const { return command_[i]; }  // rad/s, after quantisation
@@ -82,6 +87,8 @@ class Thrusters {
   double omega_[kCount]{};
   MotorFault fault_[kCount]{};
   double stuck_[kCount]{};
+  double torque_factor_[kCount] = {1.0, 1.0, 1.0, 1.0};
+  bool torque_matched_ = true;  // all factors 1: forward() is the allocation's map itself
 };
 
 /// Worst-case |ΔT| of one propeller at speed omega when its command is off by at most half a
