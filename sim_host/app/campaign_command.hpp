@@ -22,6 +22,8 @@ struct CampaignOptions {
   std::string actuators = "thrusters";
   std::string outer_law;  // empty: the parameter file's
   std::string scalar;     // empty: the parameter file's
+  std::string yaw = "held";
+  std::string heading;    // empty: the parameter file's
   bool no_plots = false;
 };
 

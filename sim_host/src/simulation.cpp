@@ -10,8 +10,10 @@
 #include "quv/control/allocation_bridge.hpp"
 #include "quv/control/backstepping.hpp"
 #include "quv/control/controller.hpp"
+#include "quv/control/heading_loop.hpp"
 #include "quv/control/nitsmc.hpp"
 #include "quv/control/scalar_bridge.hpp"
+#include "quv/control/yaw_allocation.hpp"
 #include "quv/sim/nav_sensor.hpp"
 #include "quv/sim/plant.hpp"
 
@@ -112,10 +114,13 @@ AnyLaw make_law(ControllerKind k, const SimParams& p) {
 RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const RunProgress& progress) {
   AnyLaw controller = make_law(cfg.controller, params);
   const AnyAllocation allocation = make_allocation(params);
-  const Plant plant(params.plant, /*hold_yaw=*/true);
+  const Plant plant(params.plant, /*hold_yaw=*/!cfg.yaw_free);
   ActuatedPlant vehicle(plant, cfg.actuators, params.actuator_limit, params.thrusters, initial_state(cfg.scenario),
                         cfg.esc_command_timeout_s);
   vehicle.set_current(params.current);
+  vehicle.set_torque_factors(params.C_Q_mismatch.data());
+  // The heading loop flies only a vehicle that can yaw; the paper's runs never reach it.
+  const bool heading = cfg.yaw_free && params.heading_hold;
 
   const long per_control = steps_per_control(cfg);
   const double control_dt = per_control * cfg.dt_s;
@@ -124,6 +129,7 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
   NavSensor sensor(params.navigation, control_dt);
   RunResult result;
   result.scalar = params.scalar;
+  result.yaw_free = cfg.yaw_free;
   result.samples.reserve(static_cast<size_t>(n_control) + 1);
   for (long k = 0; k <= n_control; ++k) {
     const double t = k * control_dt;
@@ -138,12 +144,18 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
         std::visit([&](auto& c) { return c.step(measured, ref, control_dt); }, controller);
     if (!out.ok()) ++result.rejected_steps;
     bool saturated = (out.flags & kCtrlSaturated) != 0;
+    // ψ and r from the truth: the navigation model (nav_sensor.hpp) does not cover them yet.
+    const YawState<double> yaw{vehicle.state().x(5), vehicle.state().x(11)};
+    const double N_d =
+        heading && out.ok() ? heading_moment(params.heading, params.controller.model, measured, yaw) : 0.0;
     if (cfg.actuators == ActuatorKind::Ideal) {
       const SaturationSides cut = vehicle.command_wrench(out.U);
+      vehicle.command_yaw(N_d);
       std::visit([&](auto& c) { c.report_saturation(cut); }, controller);
     } else {
       // What the flight controller does on the vehicle: allocate, quantise to the ESC command.
-      const AllocationResult<double> a = std::visit([&](const auto& alloc) { return alloc(out.U); }, allocation);
+      const AllocationResult<double> a =
+          std::visit([&](const auto& alloc) { return alloc(out.U, N_d); }, allocation);
       if ((a.flags & kAllocScalarSaturated) != 0) saturated = true;
       int16_t raw[4] = {0, 0, 0, 0};
       if (a.ok())
@@ -152,8 +164,8 @@ RunResult run_closed_loop(const RunConfig& cfg, const SimParams& params, const R
       std::visit([&](auto& c) { c.report_saturation(a.limited); }, controller);
     }
     if (saturated) ++result.saturated_steps;
-    result.samples.push_back(
-        {t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, vehicle.wrench(), out.flags});
+    result.samples.push_back({t, nav, ref, out.desired.phi_d, out.desired.theta_d, out.desired.w_d, vehicle.wrench(),
+                              out.flags, yaw.psi, yaw.r, vehicle.yaw_moment()});
     if (k == n_control) break;
     if (progress && k % 1000 == 999) progress(t);
     for (long i = 0; i < per_control; ++i) vehicle.step(cfg.dt_s);

@@ -107,6 +107,11 @@ expect_error "unknown scalar 'Fixed' (expected one of double, float, fixed)" com
 expect_error "unknown scalar 'q16' (expected one of double, float, fixed)" campaign --scalar q16 --runs 1 --no-plots
 printf '{"controller": {"scalar": 16}}' >"$work/scalar.json"
 expect_error "controller.scalar must be one of double, float, fixed (a string)" run --scenario helix --params "$work/scalar.json" --no-plots
+expect_error "unknown yaw 'loose' (expected held or free)" run --scenario helix --yaw loose --no-plots
+expect_error "unknown yaw 'Free' (expected held or free)" compare --scenario helix --yaw Free --no-plots
+expect_error "unknown yaw 'on' (expected held or free)" campaign --yaw on --runs 1 --no-plots
+expect_error "unknown heading 'yes' (expected on or off)" run --scenario helix --yaw free --heading yes --no-plots
+expect_error "unknown heading '1' (expected on or off)" campaign --heading 1 --runs 1 --no-plots
 printf '{"controller": {"outer_law": "fast"}}' >"$work/law.json"
 expect_error "controller.outer_law must be one of paper, flatness" run --scenario helix --params "$work/law.json" --no-plots
 printf '{"controller": {"flatness": {"max_offset_rad": 2}}}' >"$work/offset.json"

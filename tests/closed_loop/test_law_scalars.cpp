@@ -14,24 +14,29 @@ namespace quv::sim {
 namespace {
 
 RunSummary fly(ScenarioKind s, ControllerKind c, LawScalar scalar, double duration_s,
-               ActuatorKind actuators = ActuatorKind::Ideal) {
+               ActuatorKind actuators = ActuatorKind::Ideal, bool free_yaw = false) {
   RunConfig cfg;
   cfg.actuators = actuators;
+  cfg.yaw_free = free_yaw;
   cfg.scenario = s;
   cfg.controller = c;
   cfg.dt_s = 0.01;
   cfg.duration_s = duration_s;
   SimParams p;
   p.scalar = scalar;
+  if (free_yaw) {  // the reaction torques off by 10 % (tools/params/cq_mismatch.json), the heading held
+    p.C_Q_mismatch = {1.1, 0.9, 1.1, 0.9};
+    p.heading_hold = true;
+  }
   return summarize(s, run_closed_loop(cfg, p));
 }
 
 double largest_abs(const Range& r) { return std::max(std::fabs(r.min), std::fabs(r.max)); }
 
 void expect_bands_of_double(ScenarioKind s, ControllerKind c, LawScalar scalar,
-                            ActuatorKind actuators = ActuatorKind::Ideal) {
-  const RunSummary d = fly(s, c, LawScalar::Double, 800.0, actuators);
-  const RunSummary q = fly(s, c, scalar, 800.0, actuators);
+                            ActuatorKind actuators = ActuatorKind::Ideal, bool free_yaw = false) {
+  const RunSummary d = fly(s, c, LawScalar::Double, 800.0, actuators, free_yaw);
+  const RunSummary q = fly(s, c, scalar, 800.0, actuators, free_yaw);
   EXPECT_EQ(q.scalar, scalar);
   EXPECT_EQ(q.rejected_steps, 0u);
   EXPECT_EQ(q.saturated_steps, 0u);
@@ -58,6 +63,14 @@ TEST(LawScalars, FixedAggressiveHasTheDoubleBands) {
 TEST(LawScalars, FixedWithThrustersHasTheDoubleBands) {
   expect_bands_of_double(ScenarioKind::Helix, ControllerKind::Nitsmc, LawScalar::Fixed, ActuatorKind::Thrusters);
   expect_bands_of_double(ScenarioKind::Aggressive, ControllerKind::Bsc, LawScalar::Fixed, ActuatorKind::Thrusters);
+}
+
+// Free yaw with mismatched reaction torques: the allocation's yaw channel in fixed point holds the
+// heading as in double (the heading loop itself computes in double).
+TEST(LawScalars, FixedWithFreeYawHasTheDoubleBands) {
+  expect_bands_of_double(ScenarioKind::Helix, ControllerKind::Nitsmc, LawScalar::Fixed, ActuatorKind::Thrusters, true);
+  const RunSummary q = fly(ScenarioKind::Helix, ControllerKind::Nitsmc, LawScalar::Fixed, 800.0, ActuatorKind::Thrusters, true);
+  EXPECT_LT(q.psi_abs_max, 0.01);  // docs/control.md's bound for the loop is 0.031 rad
 }
 
 TEST(LawScalars, FloatHelixHasTheDoubleBands) {

@@ -168,20 +168,24 @@ TEST(AllocationIn, TopSpeedUnitsAreAChangeOfUnitsOnly) {
 // to the square root's Hölder bound from the thrusts. The thrusts are recomputed from the rounded
 // speeds and each is held within what the ESC can tell apart anyway: one RawCommand step at full thrust,
 // 2 F / 8191 = 0.016 N (measured: 0.009 N, 4.5 LSB of ω̂). U1 sums four, U3 four times d = 0.21 m.
-// Saturating demands give the same flags and the same cut sides.
+// Saturating demands give the same flags and the same cut sides; so do yaw demands, the yaw
+// channel being given up first (yaw_allocation.hpp).
 TEST(AllocationIn, FixedPointAllocatesAsDouble) {
   const quv::ThrusterParams<double> p = quv::default_thrusters();
   const quv::AllocationIn<LawFixed> in_fixed(p);
   int n = 0;
+  for (double N_d : {0.0, 1.5, -3.0})
   for (double u1 = -220.0; u1 <= 280.0; u1 += 23.0)
     for (double u2 = -45.0; u2 <= 45.0; u2 += 6.5)
       for (double u3 = -40.0; u3 <= 40.0; u3 += 9.0) {
         const quv::Wrench<double> w{u1, u2, u3};
-        const quv::AllocationResult<double> d = quv::allocate(w, p), q = in_fixed(w);
+        const quv::AllocationResult<double> d = quv::allocate(w, N_d, p), q = in_fixed(w, N_d);
         ASSERT_EQ(q.flags & quv::kAllocScalarSaturated, 0u) << u1 << " " << u2 << " " << u3;
         ASSERT_EQ(q.flags, d.flags) << u1 << " " << u2 << " " << u3;
         EXPECT_EQ(q.limited.U1, d.limited.U1);
-        const double raw_step_N = 2.0 * p.max_forward_thrust() / p.raw_max;
+        // With a yaw demand the pairs' levels split by N_d/(2 C_Q), one rounding more on each
+        // pair's search: two steps (measured 0.017 N).
+        const double raw_step_N = (N_d == 0.0 ? 1.0 : 2.0) * 2.0 * p.max_forward_thrust() / p.raw_max;
         for (int i = 0; i < 4; ++i) {
           EXPECT_NEAR(q.thrust[i], d.thrust[i], raw_step_N) << i;
           // |sqrt a - sqrt b| <= sqrt|a - b|: the speed follows from the thrust, plus its rounding.
@@ -190,9 +194,10 @@ TEST(AllocationIn, FixedPointAllocatesAsDouble) {
         }
         EXPECT_NEAR(q.achieved.U1, d.achieved.U1, 4 * raw_step_N);
         EXPECT_NEAR(q.achieved.U3, d.achieved.U3, 4 * p.lever() * raw_step_N);
+        EXPECT_NEAR(q.yaw_Nm, d.yaw_Nm, 4 * (p.C_Q / p.C_T_rev) * raw_step_N);
         ++n;
       }
-  EXPECT_GT(n, 2000);
+  EXPECT_GT(n, 6000);
 }
 
 }  // namespace

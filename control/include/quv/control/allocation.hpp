@@ -53,6 +53,11 @@ enum AllocFlag : unsigned {
   kAllocMomentsScaled = 1u << 1,    // priority 3: U2, U3 scaled down by moment_scale < 1
   kAllocNonFiniteDemand = 1u << 2,  // NaN/Inf in the demand: all speeds zero
   kAllocInvalidParams = 1u << 3,    // thruster_params_valid() failed: all speeds zero
+  // The achieved yaw moment is smaller in magnitude than a demanded one (yaw_allocation.hpp:
+  // priority 3, or priority 2 giving the yaw up, or C_Q = 0).
+  kAllocYawReduced = 1u << 4,
+  // A fixed-point saturation fed the speeds (allocation_bridge.hpp; never in floating point).
+  kAllocScalarSaturated = 1u << 5,
 };
 
 inline constexpr unsigned kAllocRejected = kAllocNonFiniteDemand | kAllocInvalidParams;

@@ -14,13 +14,9 @@
 
 #include "quv/control/allocation.hpp"
 #include "quv/control/scalar_bridge.hpp"
+#include "quv/control/yaw_allocation.hpp"
 
 namespace quv {
-
-enum : unsigned {
-  // A fixed-point saturation fed the speeds (never in floating point).
-  kAllocScalarSaturated = 1u << 4,
-};
 
 /// The same thrusters with speeds in units of omega_max (omega_max becomes 1).
 template <class T> ThrusterParams<T> in_top_speed_units(const ThrusterParams<T>& p) {
@@ -37,11 +33,13 @@ template <class Inside> class AllocationIn {
  public:
   explicit AllocationIn(const ThrusterParams<double>& p) : si_(p), scaled_(in_top_speed_units(p).template cast<Inside>()) {}
 
-  AllocationResult<double> operator()(const Wrench<double>& demand) const {
+  /// The wrench and a yaw moment N_d, N m (yaw_allocation.hpp; N_d = 0 is allocate() itself). A
+  /// moment keeps its units: N = C_Q Ω² = (C_Q Ω_max²) ω̂².
+  AllocationResult<double> operator()(const Wrench<double>& demand, double N_d = 0.0) const {
     if constexpr (std::is_floating_point<Inside>::value && sizeof(Inside) == sizeof(double)) {
-      return allocate(demand, si_);
+      return allocate(demand, N_d, si_);
     } else {
-      const AllocationResult<Inside> a = allocate(convert<Inside>(demand), scaled_);
+      const AllocationResult<Inside> a = allocate(convert<Inside>(demand), Inside(N_d), scaled_);
       AllocationResult<double> r;
       bool saturated = false;
       for (int i = 0; i < 4; ++i) {

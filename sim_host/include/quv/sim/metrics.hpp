@@ -24,6 +24,8 @@ struct RunSummary {
   LawScalar scalar;
   unsigned saturated_steps;          // steps a fixed-point saturation fed (kCtrlSaturated)
   unsigned bounded_reference_steps;  // steps whose reference the law's scalar could not hold
+  // Yaw (zero when it is held): max |ψ| over the run and after 100 s, max |r| over the run.
+  double psi_abs_max, psi_abs_max_after_100s, r_abs_max;
 };
 
 inline constexpr double kSteadyFrom_s = 100.0;    // "after the QUV runs stably (approximately 100 s)"

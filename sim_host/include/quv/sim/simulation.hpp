@@ -23,6 +23,7 @@ struct RunConfig {
   double control_hz = 100.0;
   ActuatorKind actuators = ActuatorKind::Ideal;
   double esc_command_timeout_s = kEscCommandTimeout_s;  // thrusters: the ESCs stop after this (0: never)
+  bool yaw_free = false;  // the plant's ψ, r evolve (6-DOF) instead of being held at zero
 };
 
 /// One row of the log, taken at each control step (the U is the one held until the next).
@@ -33,6 +34,8 @@ struct Sample {
   double phi_d, theta_d, w_d;
   Wrench<double> U;
   unsigned flags;
+  double psi = 0.0, r = 0.0;  // the plant's yaw and yaw rate (zero when yaw is held)
+  double N = 0.0;             // the actuators' yaw moment, N m
 };
 
 struct RunResult {
@@ -41,6 +44,7 @@ struct RunResult {
   unsigned saturated_steps = 0;  // steps a saturation of the law's or the allocation's scalar fed (fixed point only)
   unsigned bounded_reference_steps = 0;  // steps whose reference the law's scalar could not hold
   LawScalar scalar = LawScalar::Double;  // what the law computed in
+  bool yaw_free = false;        // the run's plant had free yaw (the CSV then has psi, r, N)
   double diverged_at_s = -1.0;  // when the plant's state left the finite, physical range (-1: never)
   bool diverged() const { return diverged_at_s >= 0.0; }
 };
