@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Instructions of one full control step of the flight controller on the MCU, counted in QEMU.
 #
-#   tools/insn-count.sh [--target stm32f405|stm32f205] [--scalar float] [--keep DIR]
+#   tools/insn-count.sh [--target stm32f405|stm32f205] [--scalar float|fixed] [--keep DIR]
 #
 # --target stm32f205 is the Cortex-M3 (no FPU: the float law in soft float) on QEMU's netduino2.
+# --scalar fixed runs the image whose law and allocation are in Q15.16 (quv-insn-bench-fixed-*,
+# the app built with QUV_FC_LAW_FIXED; docs/fixed_point.md).
 #
 # Flies 10 s of the helix on the host (quv-sim, thruster model, 1,001 navigation states), then
 # runs the measurement image (firmware/stm32/images/insn_bench.cpp) on those states in
@@ -18,7 +20,7 @@ target=stm32f405
 scalar=float
 keep=""
 
-usage() { echo "usage: tools/insn-count.sh [--target stm32f405|stm32f205] [--scalar float] [--keep DIR]" >&2; exit 2; }
+usage() { echo "usage: tools/insn-count.sh [--target stm32f405|stm32f205] [--scalar float|fixed] [--keep DIR]" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --target) target=${2:?}; shift 2 ;;
@@ -34,9 +36,9 @@ case "$target" in
   *) echo "insn-count: error: unknown --target '$target' (expected stm32f405 or stm32f205)" >&2; exit 2 ;;
 esac
 case "$scalar" in
-  float) ;;
-  fixed) echo "insn-count: error: --scalar fixed: the fixed-point loop is not instantiated in the app yet (issue 7)" >&2; exit 2 ;;
-  *) echo "insn-count: error: unknown --scalar '$scalar' (expected float)" >&2; exit 2 ;;
+  float) image=quv-insn-bench-$machine ;;
+  fixed) image=quv-insn-bench-fixed-$machine ;;
+  *) echo "insn-count: error: unknown --scalar '$scalar' (expected float or fixed)" >&2; exit 2 ;;
 esac
 for tool in qemu-system-arm arm-none-eabi-g++ python3; do
   command -v "$tool" > /dev/null || { echo "insn-count: error: $tool not found (run tools/setup.sh)" >&2; exit 1; }
@@ -48,7 +50,6 @@ if [ ! -x build/host/bin/quv-sim ]; then
   cmake --build --preset host --target quv-sim > /dev/null
 fi
 [ -f "build/$target/CMakeCache.txt" ] || cmake --preset "$target" > /dev/null
-image=quv-insn-bench-$machine
 cmake --build --preset "$target" --target "$image" > /dev/null
 
 work=${keep:-$(mktemp -d)}

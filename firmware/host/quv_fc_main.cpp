@@ -34,6 +34,8 @@ void print_status(const fw::FcNode& node, const hal::HostCanPort& can, uint64_t 
   for (size_t i = 0; i < dronecan::kRxRejectCount; ++i)
     if (rx.rejected[i]) std::fprintf(stderr, " %s=%u", dronecan::rx_reject_name(static_cast<dronecan::RxReject>(i)), rx.rejected[i]);
   const hal::CanPortStats ps = node.node().port_stats();
+  std::fprintf(stderr, " allocation_saturated=%u arithmetic=%s arithmetic_saturated=%u", c.allocation_saturated_steps,
+               QUV_FC_LAW_FIXED != 0 ? "fixed" : "float", c.arithmetic_saturated_steps);
   std::fprintf(stderr, " error_frames=%llu tx_dropped=%llu failsafes=%u esc_failsafes=%u escs_seen=0x%X%s\n",
                (unsigned long long)ps.error_frames, (unsigned long long)ps.tx_dropped, c.failsafe_entries,
                c.esc_failsafe_entries, unsigned(fc.escs().seen_mask()), can.link_counters().c_str());

@@ -35,6 +35,11 @@ quv_add_image(quv-insn-bench-${QUV_QEMU_BOARD}
   LINKER_SCRIPT ${QUV_CHIP_LD}
   SOURCES images/insn_bench.cpp
   LIBS quv_cortex_m quv_stm32f4_vectors quv_stm32 quv_semihosting quv_fw_app)
+# The same bench with the law and the allocation in Q15.16 (tools/insn-count.sh --scalar fixed).
+quv_add_image(quv-insn-bench-fixed-${QUV_QEMU_BOARD}
+  LINKER_SCRIPT ${QUV_CHIP_LD}
+  SOURCES images/insn_bench.cpp
+  LIBS quv_cortex_m quv_stm32f4_vectors quv_stm32 quv_semihosting quv_fw_app_fixed)
 
 # The flight controller on QEMU's board: SLCAN on USART1, lockstep (tests/pil).
 quv_add_image(quv-fc-${QUV_QEMU_BOARD}

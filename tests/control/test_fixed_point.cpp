@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "fixed_test_support.hpp"
 #include "quv/control/fixed_math.hpp"
@@ -91,6 +92,34 @@ TEST(FixedConversion, ToDoubleIsExactToIntTruncates) {
   EXPECT_EQ(static_cast<int>(Q16(-2.75)), -2);
   EXPECT_EQ(static_cast<int>(Q16(2.75)), 2);
   EXPECT_EQ(static_cast<double>(Q16(-2.75)), -2.75);
+}
+
+// From float the conversion runs in single precision (no double on an MCU's path) and gives what
+// the exact double conversion gives: random floats of every magnitude, both signs, the halves,
+// and the edges (the largest float below 2^31 after scaling, 2^31 itself, inf, NaN), in three
+// formats. to_float() is checked against the exact value rounded once, above.
+template <int F> void expect_float_conversion_is_the_double_one() {
+  using Q = quv::Fixed<F>;
+  std::mt19937 rng(11 + F);
+  std::uniform_real_distribution<float> mant(1.0f, 2.0f);
+  std::uniform_int_distribution<int> expo(-40, 40);
+  std::vector<float> xs = {0.0f, -0.0f, 0.5f / float(Q::kOne), 1.5f / float(Q::kOne), -2.5f / float(Q::kOne),
+                           std::ldexp(1.0f, 31 - F), -std::ldexp(1.0f, 31 - F), std::nextafter(std::ldexp(1.0f, 31 - F), 0.0f),
+                           -std::nextafter(std::ldexp(1.0f, 31 - F), 0.0f), std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::max(), std::numeric_limits<float>::denorm_min()};
+  for (int i = 0; i < 200000; ++i) xs.push_back((i & 1 ? -1.0f : 1.0f) * std::ldexp(mant(rng), expo(rng)));
+  for (float x : xs) {
+    const Q a(x), b(static_cast<double>(x));
+    ASSERT_EQ(a.raw(), b.raw()) << x;
+    ASSERT_EQ(a.flags(), b.flags()) << x;
+  }
+}
+
+TEST(FixedConversion, FromFloatIsTheDoubleConversion) {
+  expect_float_conversion_is_the_double_one<16>();
+  expect_float_conversion_is_the_double_one<21>();
+  expect_float_conversion_is_the_double_one<26>();
 }
 
 TEST(FixedConversion, BetweenFormatsRoundsAndSaturates) {

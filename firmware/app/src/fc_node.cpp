@@ -20,7 +20,10 @@ uint16_t fc_status_code(const FlightController& fc, const StepOutput& last, uint
   if (fc.nav_fresh(now_us)) code |= 1u << 3;
   if (fc.setpoint_fresh(now_us)) code |= 1u << 4;
   if (fc.holding_last_setpoint()) code |= 1u << 5;
-  if (last.alloc_flags & (kAllocThrustReduced | kAllocMomentsScaled)) code |= 1u << 6;
+  // Saturated: the allocation cut the demand, or (a fixed-point build) the arithmetic saturated.
+  if ((last.alloc_flags & (kAllocThrustReduced | kAllocMomentsScaled | kAllocScalarSaturated)) != 0 ||
+      (last.controller_ran && (last.control_flags & kCtrlSaturated) != 0))
+    code |= 1u << 6;
   if (last.controller_ran && (last.control_flags & kCtrlRejected)) code |= 1u << 7;
   code |= static_cast<uint16_t>((fc.total_rejected() & 0xFFu) << 8);
   return code;

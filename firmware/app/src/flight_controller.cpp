@@ -63,12 +63,17 @@ bool is_armed(FlightMode m) { return m == FlightMode::Hold || m == FlightMode::T
 }  // namespace
 
 FlightController::FlightController(const FcConfig& cfg)
-    : cfg_(cfg), law_(cfg.controller, cfg.gains), escs_(cfg.escs, cfg.thrusters), peers_(cfg.peer_offline_timeout_us) {}
+    : cfg_(cfg),
+      law_(cfg.controller, cfg.gains),
+      allocation_(cfg.thrusters),
+      escs_(cfg.escs, cfg.thrusters),
+      peers_(cfg.peer_offline_timeout_us) {}
 
 bool FlightController::reconfigure(const FcConfig& cfg) {
   if (!configurable()) return false;
   cfg_ = cfg;
   law_.configure(cfg.controller, cfg.gains);
+  allocation_ = Allocation(cfg.thrusters);
   escs_.set_limits(cfg.escs);
   peers_.set_offline_timeout(cfg.peer_offline_timeout_us);
   return true;
@@ -363,8 +368,10 @@ StepOutput FlightController::step(uint64_t now_us) {
   if (!c.ok()) {
     ++counters_.controller_rejected_steps;
   } else {
-    const AllocationResult<Scalar> a = allocate(c.U, cfg_.thrusters);
+    const AllocationResult<Scalar> a = allocation_(c.U);  // allocate() itself in a float build
     out.alloc_flags = a.flags;
+    if (QUV_FC_LAW_FIXED != 0 && ((c.flags & kCtrlSaturated) != 0 || (a.flags & kAllocScalarSaturated) != 0))
+      ++counters_.arithmetic_saturated_steps;
     if (a.ok()) {
       for (int i = 0; i < 4; ++i) out.raw[i] = omega_to_raw(cfg_.thrusters, a.omega[i]);
       out.achieved = a.achieved;

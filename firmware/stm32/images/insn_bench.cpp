@@ -195,7 +195,11 @@ int main() {
   const uint64_t t0 = g_states[0].t_us;
 
   // The parts on their own, on the same states: the law, the allocation, the encoding.
-  TrackingController<fw::Scalar, NitsmcInnerLoop<fw::Scalar>> law(cfg.controller, cfg.gains);
+  // In the app's arithmetic (float, or Q15.16 in the -fixed image), as the flight controller runs them.
+  std::conditional_t<std::is_same<fw::LawArithmetic, fw::Scalar>::value, TrackingController<fw::Scalar, NitsmcInnerLoop<fw::Scalar>>,
+                     ScalarBridge<fw::LawArithmetic, NitsmcInnerLoop>>
+      law(cfg.controller, cfg.gains);
+  const fw::FlightController::Allocation allocation(cfg.thrusters);
   const fw::BuiltinRun run = fw::make_builtin_run(BuiltinTrajectory::Helix, t0, 1.0f, 1.0f);
   static BenchPort sink;
   static hal::DronecanNode tx(sink, cfg.nodes.flight_controller);
@@ -207,7 +211,9 @@ int main() {
     const ControlOutput<float> out = law.step(x, ref, 0.01f);
     g_law[k - 1] = counter.since(c);
     c = stm32::InstructionCounter::now();
-    const AllocationResult<float> a = allocate(out.U, cfg.thrusters);
+    AllocationResult<float> a;
+    if constexpr (std::is_same<fw::LawArithmetic, fw::Scalar>::value) a = allocate(out.U, cfg.thrusters);
+    else a = allocation(out.U);
     g_alloc[k - 1] = counter.since(c);
     law.report_saturation(a.limited);
     dronecan::EscRawCommand cmd;

@@ -29,37 +29,59 @@ template <class T> ThrusterParams<T> in_top_speed_units(const ThrusterParams<T>&
   return n;
 }
 
-template <class Inside> class AllocationIn {
+template <class Inside, class Outside = double> class AllocationIn {
  public:
-  explicit AllocationIn(const ThrusterParams<double>& p) : si_(p), scaled_(in_top_speed_units(p).template cast<Inside>()) {}
+  explicit AllocationIn(const ThrusterParams<Outside>& p) : si_(p), scaled_(scaled_of(p)) {}
 
-  /// The wrench and a yaw moment N_d, N m (yaw_allocation.hpp; N_d = 0 is allocate() itself). A
-  /// moment keeps its units: N = C_Q Ω² = (C_Q Ω_max²) ω̂².
-  AllocationResult<double> operator()(const Wrench<double>& demand, double N_d = 0.0) const {
-    if constexpr (std::is_floating_point<Inside>::value && sizeof(Inside) == sizeof(double)) {
-      return allocate(demand, N_d, si_);
+  /// The wrench alone: allocate() (zero yaw).
+  AllocationResult<Outside> operator()(const Wrench<Outside>& demand) const {
+    if constexpr (std::is_same<Inside, Outside>::value) {
+      return allocate(demand, si_);
     } else {
-      const AllocationResult<Inside> a = allocate(convert<Inside>(demand), Inside(N_d), scaled_);
-      AllocationResult<double> r;
-      bool saturated = false;
-      for (int i = 0; i < 4; ++i) {
-        r.omega[i] = double(a.omega[i]) * si_.omega_max;
-        r.thrust[i] = double(a.thrust[i]);
-        saturated = saturated || sm::saturated(a.omega[i]);
-      }
-      r.achieved = convert<double>(a.achieved);
-      r.yaw_Nm = double(a.yaw_Nm);
-      r.moment_scale = double(a.moment_scale);
-      r.U1_min = double(a.U1_min);
-      r.U1_max = double(a.U1_max);
-      r.limited = a.limited;
-      r.flags = a.flags | (saturated ? kAllocScalarSaturated : 0u);
-      return r;
+      return back(allocate(convert<Inside>(demand), scaled_));
     }
   }
 
+  /// The wrench and a yaw moment N_d, N m (yaw_allocation.hpp; N_d = 0 is allocate() itself). A
+  /// moment keeps its units: N = C_Q Ω² = (C_Q Ω_max²) ω̂².
+  AllocationResult<Outside> operator()(const Wrench<Outside>& demand, Outside N_d) const {
+    if constexpr (std::is_same<Inside, Outside>::value) {
+      return allocate(demand, N_d, si_);
+    } else {
+      return back(allocate(convert<Inside>(demand), Inside(N_d), scaled_));
+    }
+  }
+
+  /// The thrusters in the units the allocation computes in: top-speed units, or SI units when
+  /// Inside is the outer scalar.
+  const ThrusterParams<Inside>& scaled() const { return scaled_; }
+
  private:
-  ThrusterParams<double> si_;
+  // Not needed when the allocation runs in the outer scalar (in SI units): si_ itself.
+  static ThrusterParams<Inside> scaled_of(const ThrusterParams<Outside>& p) {
+    if constexpr (std::is_same<Inside, Outside>::value) return p;
+    else return in_top_speed_units(p).template cast<Inside>();
+  }
+
+  AllocationResult<Outside> back(const AllocationResult<Inside>& a) const {
+    AllocationResult<Outside> r;
+    bool saturated = false;
+    for (int i = 0; i < 4; ++i) {
+      r.omega[i] = Outside(a.omega[i]) * si_.omega_max;
+      r.thrust[i] = Outside(a.thrust[i]);
+      saturated = saturated || sm::saturated(a.omega[i]);
+    }
+    r.achieved = convert<Outside>(a.achieved);
+    r.yaw_Nm = Outside(a.yaw_Nm);
+    r.moment_scale = Outside(a.moment_scale);
+    r.U1_min = Outside(a.U1_min);
+    r.U1_max = Outside(a.U1_max);
+    r.limited = a.limited;
+    r.flags = a.flags | (saturated ? unsigned(kAllocScalarSaturated) : 0u);
+    return r;
+  }
+
+  ThrusterParams<Outside> si_;
   ThrusterParams<Inside> scaled_;
 };
 

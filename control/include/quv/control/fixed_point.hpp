@@ -53,7 +53,7 @@ template <int FracBits> class Fixed {
   template <class I, std::enable_if_t<std::is_integral<I>::value && !std::is_same<I, bool>::value, int> = 0>
   explicit constexpr Fixed(I n) : Fixed(from_integer(clamp_to_int64(n))) {}
   explicit constexpr Fixed(double x) : Fixed(from_double(x)) {}
-  explicit constexpr Fixed(float x) : Fixed(from_double(static_cast<double>(x))) {}
+  explicit constexpr Fixed(float x) : Fixed(from_float(x)) {}
   /// From another format: rounded to nearest (ties away from zero), saturating, flags kept.
   template <int G, std::enable_if_t<G != FracBits, int> = 0>
   explicit constexpr Fixed(Fixed<G> o) : Fixed(convert(o)) {}
@@ -74,7 +74,9 @@ template <int FracBits> class Fixed {
   constexpr Fixed with_flags(uint8_t f) const { return Fixed(raw_, static_cast<uint8_t>(flags_ | f)); }
 
   constexpr double to_double() const { return static_cast<double>(raw_) / static_cast<double>(kOne); }
-  constexpr float to_float() const { return static_cast<float>(to_double()); }
+  // raw rounded to float once, then an exact power of two: what the exact double would round to,
+  // without double arithmetic (soft float on every Cortex-M this runs on).
+  constexpr float to_float() const { return static_cast<float>(raw_) * (1.0f / static_cast<float>(kOne)); }
   explicit constexpr operator double() const { return to_double(); }
   explicit constexpr operator float() const { return to_float(); }
   explicit constexpr operator int() const { return static_cast<int>(raw_ / kOne); }  // toward zero
@@ -145,6 +147,19 @@ template <int FracBits> class Fixed {
     const int64_t whole = static_cast<int64_t>(a);
     const int64_t r = whole + (a - static_cast<double>(whole) >= 0.5 ? 1 : 0);
     return Fixed(static_cast<int32_t>(scaled < 0 ? -r : r), 0);
+  }
+  // The same rule in single precision, for the MCU's float app (no double on the path): the same
+  // result as from_double(double(x)). A float below 2^31 in magnitude is at most 2^31 - 128, so
+  // it fits; the fraction of one below 2^24 is exact, and one above has none.
+  static constexpr Fixed from_float(float x) {
+    if (x != x) return Fixed(0, kFixInvalid);
+    const float scaled = x * static_cast<float>(kOne);  // exact: a power of two
+    if (scaled >= 2147483648.0f) return Fixed(kMaxRaw, kFixOverflow);
+    if (scaled <= -2147483648.0f) return Fixed(-kMaxRaw, kFixOverflow);
+    const float a = scaled < 0 ? -scaled : scaled;
+    const int32_t whole = static_cast<int32_t>(a);
+    const int32_t r = whole + (a - static_cast<float>(whole) >= 0.5f ? 1 : 0);
+    return Fixed(scaled < 0 ? -r : r, 0);
   }
   template <int G> static constexpr Fixed convert(Fixed<G> o) {
     if (G > FracBits) return from_raw(round_shift(o.raw_, G > FracBits ? G - FracBits : 1), o.flags_);

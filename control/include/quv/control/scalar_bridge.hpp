@@ -17,6 +17,7 @@
 // docs/fixed_point.md has the formats and the rest of the rearrangements.
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "quv/control/controller.hpp"
 #include "quv/control/scalar_math.hpp"
@@ -94,33 +95,48 @@ template <class Inside, template <class> class InnerLoop> class ScalarBridge {
  public:
   using Law = TrackingController<Inside, InnerLoop<Inside>>;
 
-  ScalarBridge(const ControllerConfig<double>& cfg, const typename InnerLoop<double>::Gains& gains)
+  /// From the configuration and gains in the outer scalar (double in quv-sim, float on an MCU).
+  template <class Outside>
+  ScalarBridge(const ControllerConfig<Outside>& cfg, const typename InnerLoop<Outside>::Gains& gains)
       : law_(cfg.template cast<Inside>(), gains.template cast<Inside>()) {}
 
   template <class Outside>
   ControlOutput<Outside> step(const NavState<Outside>& x, const TrajectoryPoint<Outside>& ref, Outside dt_s) {
-    NavState<Outside> rel = x;
-    rel.xi -= ref.pos[0];
-    rel.eta -= ref.pos[1];
-    rel.zeta -= ref.pos[2];
-    TrajectoryPoint<Outside> at_origin = ref;
-    bool bounded = false;
-    for (int i = 0; i < 3; ++i) {
-      at_origin.pos[i] = Outside(0);
-      bounded = bound(at_origin.vel[i], Outside(ReferenceRange<Inside>::max_speed())) || bounded;
-      bounded = bound(at_origin.acc[i], Outside(ReferenceRange<Inside>::max_accel())) || bounded;
+    // The same scalar outside and in: the plain law (the shift would give the same values, and
+    // nothing is bounded), without the copies.
+    if constexpr (std::is_same<Inside, Outside>::value) {
+      return law_.step(x, ref, dt_s);
+    } else {
+      NavState<Outside> rel = x;
+      rel.xi -= ref.pos[0];
+      rel.eta -= ref.pos[1];
+      rel.zeta -= ref.pos[2];
+      TrajectoryPoint<Outside> at_origin = ref;
+      bool bounded = false;
+      for (int i = 0; i < 3; ++i) {
+        at_origin.pos[i] = Outside(0);
+        bounded = bound(at_origin.vel[i], Outside(ReferenceRange<Inside>::max_speed())) || bounded;
+        bounded = bound(at_origin.acc[i], Outside(ReferenceRange<Inside>::max_accel())) || bounded;
+      }
+      ControlOutput<Outside> out =
+          convert<Outside>(law_.step(convert<Inside>(rel), convert<Inside>(at_origin), Inside(dt_s)));
+      if (bounded) {
+        out.flags |= kCtrlReferenceBounded;
+        ++bounded_steps_;
+      }
+      return out;
     }
-    ControlOutput<Outside> out = convert<Outside>(law_.step(convert<Inside>(rel), convert<Inside>(at_origin), Inside(dt_s)));
-    if (bounded) {
-      out.flags |= kCtrlReferenceBounded;
-      ++bounded_steps_;
-    }
-    return out;
   }
 
   void report_saturation(const SaturationSides& s) { law_.report_saturation(s); }
   void reset() {
     law_.reset();
+    bounded_steps_ = 0;
+  }
+  /// A new configuration and gains in place, as TrackingController::configure (counts reset).
+  template <class Outside>
+  void configure(const ControllerConfig<Outside>& cfg, const typename InnerLoop<Outside>::Gains& gains) {
+    law_.configure(cfg.template cast<Inside>(), gains.template cast<Inside>());
     bounded_steps_ = 0;
   }
   /// Steps the law's scalar saturated in (kCtrlSaturated), and steps whose reference was bounded.

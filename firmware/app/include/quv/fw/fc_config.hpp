@@ -1,15 +1,25 @@
 #pragma once
 // The flight controller's configuration: one place per build, defaults for the paper's vehicle.
 #include <cstdint>
+#include <type_traits>
 
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
+#include "quv/control/scalar_bridge.hpp"
 #include "quv/control/thruster_params.hpp"
 
 namespace quv::fw {
 
 /// The app's scalar: single precision, as on the Cortex-M4F it is written for.
 using Scalar = float;
+
+// The arithmetic the law and the allocation run in: float, or Q15.16 (LawFixed, docs/fixed_point.md)
+// for MCUs without an FPU, chosen by the build (QUV_FC_LAW_FIXED=1: the "-fixed" images). The app
+// around them stays in float either way: messages, failsafes and checks are not the hot path.
+#ifndef QUV_FC_LAW_FIXED
+#define QUV_FC_LAW_FIXED 0
+#endif
+using LawArithmetic = std::conditional_t<QUV_FC_LAW_FIXED != 0, LawFixed, Scalar>;
 
 /// Node IDs on the bus (DroneCAN node IDs 1..127).
 struct BusNodes {

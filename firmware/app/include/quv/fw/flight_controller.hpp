@@ -4,8 +4,10 @@
 // decoded messages and sends what it returns. Every input is checked; every rejection has a
 // reason and a counter, visible in the node's status.
 #include <cstdint>
+#include <type_traits>
 
 #include "quv/control/allocation.hpp"
+#include "quv/control/allocation_bridge.hpp"
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
 #include "quv/dronecan/messages/esc_status.hpp"
@@ -65,6 +67,9 @@ struct FcCounters {
   uint32_t control_steps = 0;
   uint32_t controller_rejected_steps = 0;  // the law refused a step (flagged): zero output
   uint32_t allocation_saturated_steps = 0;
+  // Steps a saturation of the fixed-point law or allocation fed (kCtrlSaturated,
+  // kAllocScalarSaturated); always 0 in a float build.
+  uint32_t arithmetic_saturated_steps = 0;
   uint32_t failsafe_entries = 0;      // of any kind
   uint32_t esc_failsafe_entries = 0;  // of them, for an ESC or the ESC node
   uint32_t nav_time_resets = 0;  // the navigation clock went back by more than 1 s: taken as a restart
@@ -85,6 +90,9 @@ struct StepOutput {
 
 class FlightController {
  public:
+  /// The allocation in the law's arithmetic (allocation_bridge.hpp): allocate() in a float build.
+  using Allocation = AllocationIn<LawArithmetic, Scalar>;
+
   explicit FlightController(const FcConfig& cfg);
 
   // Inputs. `now_us` is the node's clock when the message was received; `source` its sender.
@@ -132,7 +140,9 @@ class FlightController {
   const FcConfig& config() const { return cfg_; }
 
  private:
-  using Law = TrackingController<Scalar, NitsmcInnerLoop<Scalar>>;
+  // In float the law itself; in fixed point behind the bridge (the conversions, the position shift).
+  using Law = std::conditional_t<std::is_same<LawArithmetic, Scalar>::value, TrackingController<Scalar, NitsmcInnerLoop<Scalar>>,
+                                 ScalarBridge<LawArithmetic, NitsmcInnerLoop>>;
   static constexpr Scalar kMaxNavPosition_m = 1.0e5f;
   static constexpr Scalar kMaxNavRate = 100.0f;
   static constexpr uint64_t kNavReorderWindow_us = 1000000;
@@ -151,6 +161,7 @@ class FlightController {
 
   FcConfig cfg_;
   Law law_;
+  Allocation allocation_;
   FlightMode mode_ = FlightMode::Disarmed;
   FcCounters counters_{};
   EscMonitor escs_;
