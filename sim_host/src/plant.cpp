@@ -6,8 +6,22 @@
 
 namespace quv::sim {
 
+namespace {
+// An angle in (−π, π], as a navigation system reports it; unchanged to the bit when it is already.
+double wrap_angle(double a) {
+  constexpr double kPi = 3.14159265358979323846, kTwoPi = 2.0 * kPi;
+  if (a > -kPi && a <= kPi) return a;
+  if (!std::isfinite(a)) return a;
+  a = std::remainder(a, kTwoPi);  // [−π, π]
+  return a <= -kPi ? a + kTwoPi : a;
+}
+}  // namespace
+
+// The plant integrates the Euler angles without bound: after a tumble its roll may read 2π while
+// the vehicle is upright. The navigation state wraps them, as an INS does; the controller, which
+// rejects |φ|, |θ| >= max_attitude, would otherwise refuse an upright vehicle for ever.
 NavState<double> PlantState::nav() const {
-  return {x(0), x(1), x(2), x(3), x(4), x(6), x(7), x(8), x(9), x(10)};
+  return {x(0), x(1), x(2), wrap_angle(x(3)), wrap_angle(x(4)), x(6), x(7), x(8), x(9), x(10)};
 }
 
 PlantState PlantState::from_nav(const NavState<double>& n) {

@@ -488,5 +488,28 @@ TEST(Rk4, ScalarExponentialOneStepIsTaylorToFourthOrder) {
   EXPECT_TRUE(Near(x1, 2.0 * (1 + z + z * z / 2 + z * z * z / 6 + z * z * z * z / 24), 1e-15, 0.0));
 }
 
+// The navigation state reports the Euler angles in (−π, π], as an INS does, although the plant
+// integrates them without bound. Campaign run 37 (aggressive curve, BSC, paper's law, 0.26 m/s
+// current) tumbled and came to rest upright at φ = −2π: the controller, which rejects |φ| >= 1.5,
+// refused every step from 320 s to the end and the vehicle drifted 130 m away.
+TEST(PlantState, NavWrapsTheAnglesAndLeavesTheUsualOnesAlone) {
+  PlantState s;
+  s.x(3) = -2.0 * M_PI + 0.25;
+  s.x(4) = 2.0 * M_PI - 0.5;
+  EXPECT_TRUE(Near(s.nav().phi, 0.25, 0.0, 1e-15));
+  EXPECT_TRUE(Near(s.nav().theta, -0.5, 0.0, 1e-15));
+  s.x(3) = 3.0 * M_PI;
+  EXPECT_TRUE(Near(s.nav().phi, M_PI, 0.0, 1e-15));
+  EXPECT_GT(s.nav().phi, 0.0) << "(−π, π]: π stays π";
+  for (double a : {0.0, 0.3, -1.4999, 3.0, -M_PI + 1e-12, 1e-300}) {
+    s.x(3) = a;
+    s.x(4) = -a;
+    EXPECT_EQ(s.nav().phi, a) << "bit for bit";
+    EXPECT_EQ(s.nav().theta, -a);
+  }
+  s.x(3) = std::nan("");
+  EXPECT_TRUE(std::isnan(s.nav().phi)) << "a diverged state stays one";
+}
+
 }  // namespace
 }  // namespace quv::sim
