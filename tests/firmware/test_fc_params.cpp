@@ -107,6 +107,7 @@ TEST(FcParams, DefaultsAreTheBuildsAndWithinTheirBounds) {
       {"fc.peer_offline_timeout_us", 3000000}, {"fc.nodes.navigation", 20},
       {"fc.nodes.escs", 20},                  {"fc.nodes.commander1", 100},
       {"fc.nodes.commander2", 0},             {"fc.envelope.max_speed_m_s", 2.75},
+      {"controller.outer_law", 0},
   };
   for (const Expected& e : expected) EXPECT_EQ(as_double(read_fc_param(param(e.name), c)), e.value) << e.name;
   for (size_t i = 0; i < fc_param_count(); ++i) {
@@ -165,6 +166,24 @@ TEST(FcParams, LandInTheFieldsTheirNamesSay) {
   EXPECT_EQ(c.setpoint_loss.surface_after_us, 3600000000u) << "an hour fits the uint32 field";
   ASSERT_EQ(write_fc_param(param("controller.output_limit.U1_N"), real_value(120.0f), c), FcParamError::kNone);
   EXPECT_EQ(c.controller.output_limit.U1, 120.0f);
+}
+
+// The outer law by number: OuterLawKind's values, the paper's first; no other number, and no real.
+TEST(FcParams, OuterLawIsAnIntegerNamingALaw) {
+  FcConfig c = default_fc_config();
+  const FcParam& p = param("controller.outer_law");
+  EXPECT_EQ(p.type, FcParamType::kInteger);
+  EXPECT_EQ(c.controller.outer_law, OuterLawKind::Paper);
+  ASSERT_EQ(write_fc_param(p, integer_value(1), c), FcParamError::kNone);
+  EXPECT_EQ(c.controller.outer_law, OuterLawKind::Flatness);
+  EXPECT_EQ(read_fc_param(p, c).integer_value, 1);
+  EXPECT_EQ(fc_param_max(p).integer_value, int64_t(sizeof kOuterLaws / sizeof kOuterLaws[0]) - 1);
+  EXPECT_EQ(write_fc_param(p, integer_value(2), c), FcParamError::kOutOfRange);
+  EXPECT_EQ(write_fc_param(p, integer_value(-1), c), FcParamError::kOutOfRange);
+  EXPECT_EQ(write_fc_param(p, real_value(0.0f), c), FcParamError::kWrongType);
+  EXPECT_EQ(c.controller.outer_law, OuterLawKind::Flatness) << "a refused value changes nothing";
+  ASSERT_EQ(write_fc_param(p, integer_value(0), c), FcParamError::kNone);
+  EXPECT_EQ(c.controller.outer_law, OuterLawKind::Paper);
 }
 
 TEST(FcParams, AnIntegerIsTakenForARealNotTheOtherWayRound) {

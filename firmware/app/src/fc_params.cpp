@@ -13,6 +13,11 @@ using dronecan::ParamValue;
 FcParamSlot slot_of(float& f) { return {&f, nullptr, nullptr}; }
 FcParamSlot slot_of(uint32_t& u) { return {nullptr, &u, nullptr}; }
 FcParamSlot slot_of(uint8_t& u) { return {nullptr, nullptr, &u}; }
+// The outer law is an enum over unsigned char: read and written as its byte (a char type may
+// alias any object), within the enumerators' range below.
+static_assert(sizeof(OuterLawKind) == 1, "controller.outer_law is stored as one byte");
+FcParamSlot slot_of(OuterLawKind& k) { return {nullptr, nullptr, reinterpret_cast<uint8_t*>(&k)}; }
+constexpr int64_t kLastOuterLaw = int64_t(sizeof kOuterLaws / sizeof kOuterLaws[0]) - 1;
 
 constexpr FcParam real(const char* name, FcParamSlot (*slot)(FcConfig&), float lo, float hi) {
   return {name, FcParamType::kReal, slot, lo, hi, 0, 0};
@@ -31,6 +36,9 @@ constexpr FcParam kParams[] = {
     real("controller.outer.k3", [](FcConfig& c) { return slot_of(c.controller.outer.k3); }, 0.01f, 100.0f),
     real("controller.outer.max_travel_speed_m_s",
          [](FcConfig& c) { return slot_of(c.controller.outer.max_travel_speed); }, 0.01f, 100.0f),
+    // 0 the paper's law (eq. 24), 1 the flatness law (docs/outer_law.md): OuterLawKind's values,
+    // the order quv-sim outer-laws lists them in.
+    integer("controller.outer_law", [](FcConfig& c) { return slot_of(c.controller.outer_law); }, 0, kLastOuterLaw),
     real("controller.nitsmc.w.beta", [](FcConfig& c) { return slot_of(c.gains.ch[0].beta); }, 0.01f, 1000.0f),
     real("controller.nitsmc.w.h", [](FcConfig& c) { return slot_of(c.gains.ch[0].h); }, 0.0f, 1000.0f),
     real("controller.nitsmc.w.boundary", [](FcConfig& c) { return slot_of(c.gains.ch[0].boundary); }, 1e-4f, 100.0f),
