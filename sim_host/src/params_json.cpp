@@ -168,7 +168,9 @@ std::string apply_params(const json& doc, SimParams& out) {
                                 {"max_offset_rad", &f.max_offset,
                                  Rule{[](double x) { return x > 0 && x < M_PI / 2; }, "in (0, pi/2)"}},
                                 {"max_tilt_rad", &f.max_tilt,
-                                 Rule{[](double x) { return x > 0 && x < M_PI / 2; }, "in (0, pi/2)"}}});
+                                 Rule{[](double x) { return x > 0 && x < M_PI / 2; }, "in (0, pi/2)"}},
+                                {"error_tau_s", &f.error_tau, kNonNegative},
+                                {"max_axis_correction_m_s", &f.max_axis_correction, kPositive}});
           }},
          {"bsc",
           [&](const json& bj) {
@@ -293,7 +295,9 @@ json params_to_json(const SimParams& p) {
               {"max_current_m_s", c.flatness.max_current},
               {"max_current_rate_m_s2", c.flatness.max_current_rate},
               {"max_offset_rad", c.flatness.max_offset},
-              {"max_tilt_rad", c.flatness.max_tilt}}},
+              {"max_tilt_rad", c.flatness.max_tilt},
+              {"error_tau_s", c.flatness.error_tau},
+              {"max_axis_correction_m_s", c.flatness.max_axis_correction}}},
             {"bsc", {{"c_w", p.bsc.c[0]}, {"c_p", p.bsc.c[1]}, {"c_q", p.bsc.c[2]}}},
             {"filter_tau_s", c.filter_tau_s},
             {"output_limit", limit_json(c.output_limit)},

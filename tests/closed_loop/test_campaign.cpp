@@ -163,5 +163,23 @@ TEST(Campaign, BothControllersFlyTheRecordedConditions) {
   }
 }
 
+// Run 37 of the 200-run campaign (seed 1) on the aggressive curve: BSC on the paper's law, a
+// 0.26 m/s current. It tumbles at 319 s (the paper's law sits metres off in such a current and
+// its pitch runs off, docs/control.md) and comes to rest upright with its integrated roll at
+// -2 pi. Before the navigation state wrapped the angles, the controller rejected every step from
+// there on (47,933 of 80,001) and the run was lost 130 m away; now it takes up the curve again.
+TEST(Campaign, AVehicleThatTumbledIsFlownAgainOnceUpright) {
+  CampaignSettings s;
+  s.scenario = ScenarioKind::Aggressive;
+  const SimParams base;
+  const RunConditions c = draw_conditions(s, 37);
+  ASSERT_NEAR(c.current_speed_m_s, 0.26, 0.005) << "the campaign's run 37";
+  const ControllerOutcome o = fly(s, apply_conditions(base, c), ControllerKind::Bsc);
+  EXPECT_FALSE(o.lost);
+  EXPECT_GT(o.rejected_steps, 0u) << "the tumble itself is still rejected";
+  EXPECT_LT(o.rejected_steps, 10000u);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(o.max_abs_error_m[i], 15.0) << i;
+}
+
 }  // namespace
 }  // namespace quv::sim

@@ -186,7 +186,7 @@ TEST(FlatOuterLaw, VirtualControlsTrackTheCommandedAttitude) {
   const quv::TrackingError<double> e = quv::tracking_error(x, vt, ref, c);
   const quv::ErrorTrig<double> et = quv::error_trig(vt, c);
   const quv::OuterGains<double> g = quv::default_outer_gains();
-  const quv::VirtualControl<double> a = quv::flat_virtual_control(x, vt, ref, c, et, e, g);
+  const quv::VirtualControl<double> a = quv::flat_virtual_control(x, vt, ref, c, et, e, g, 1e9);
   // Eq. (5): θ̇ = q cφ with q = α_q; φ̇ = p + q sφ tθ with p = α_p and q the measured rate, which
   // α_p cancels (as the paper's α_p does).
   const double theta_dot = a.alpha_q * std::cos(x.phi);
@@ -195,6 +195,12 @@ TEST(FlatOuterLaw, VirtualControlsTrackTheCommandedAttitude) {
   EXPECT_NEAR(phi_dot, d.phi_d_dot - g.k2 * std::sin(x.phi - c.phi_d), 1e-12);
   const Eigen::Vector3d n = quv::rotation_body_to_earth(x.phi, x.theta, 0.0).col(2);
   EXPECT_NEAR(a.alpha_w, n.dot(Eigen::Vector3d(0.2, -0.1, 0.3)) - g.k1 * e.zeta_b, 1e-12);
+  // Off the hover the position term is held within ±max_axis_correction; the rest stays.
+  ASSERT_GT(std::fabs(g.k1 * e.zeta_b), 0.5);
+  const quv::VirtualControl<double> held = quv::flat_virtual_control(x, vt, ref, c, et, e, g, 0.3);
+  EXPECT_NEAR(held.alpha_w, n.dot(Eigen::Vector3d(0.2, -0.1, 0.3)) - std::copysign(0.3, e.zeta_b), 1e-12);
+  EXPECT_EQ(held.alpha_p, a.alpha_p);
+  EXPECT_EQ(held.alpha_q, a.alpha_q);
 }
 
 TEST(FlatOuterLaw, OffsetLimitHoldsALargeErrorNearTheFeedForward) {

@@ -55,6 +55,8 @@ TEST(PaperDefaults, GainsAndLimitsAreTheDocumentedOnes) {
   EXPECT_EQ(c.flatness.max_current_rate, 0.03);
   EXPECT_EQ(c.flatness.max_offset, 0.15);
   EXPECT_EQ(c.flatness.max_tilt, 1.1);
+  EXPECT_EQ(c.flatness.error_tau, 0.3);
+  EXPECT_EQ(c.flatness.max_axis_correction, 0.3);
   const double beta[3] = {10.0, 30.0, 10.0}, bsc[3] = {5.0, 25.0, 5.0};  // w, p, q
   for (int i = 0; i < 3; ++i) {
     const auto& g = quv::default_nitsmc_gains().ch[i];

@@ -70,6 +70,8 @@ void expect_params_eq(const SimParams& a, const SimParams& b) {
   QUV_EXPECT_FIELD(a, b, controller.flatness.max_current_rate);
   QUV_EXPECT_FIELD(a, b, controller.flatness.max_offset);
   QUV_EXPECT_FIELD(a, b, controller.flatness.max_tilt);
+  QUV_EXPECT_FIELD(a, b, controller.flatness.error_tau);
+  QUV_EXPECT_FIELD(a, b, controller.flatness.max_axis_correction);
   for (int i = 0; i < 3; ++i) {
     SCOPED_TRACE("nitsmc channel " + std::to_string(i));
     QUV_EXPECT_FIELD(a, b, nitsmc.ch[i].beta);
@@ -126,7 +128,7 @@ SimParams odd_params() {
   p.controller.output_limit = {240.0, kInf, 12.5};
   p.controller.max_attitude = 1.45;
   p.controller.outer_law = OuterLawKind::Flatness;
-  p.controller.flatness = {0.07, 0.45, 1.25, 0.75, 0.025, 0.125, 1.05};
+  p.controller.flatness = {0.07, 0.45, 1.25, 0.75, 0.025, 0.125, 1.05, 0.25, 0.4};
   p.nitsmc.ch[0] = {11.0, 5.0, 3.0, 2.5, 0.2};
   p.nitsmc.ch[1] = {12.0, 7.0, 5.0, 0.0, 0.15};
   p.nitsmc.ch[2] = {13.0, 11.0, 7.0, 4.5, 0.05};
@@ -197,7 +199,9 @@ TEST(ParamsJson, DefaultsDocumentIsTheDocumentedOne) {
                          {"max_current_m_s", 1.0},
                          {"max_current_rate_m_s2", 0.03},
                          {"max_offset_rad", 0.15},
-                         {"max_tilt_rad", 1.1}}}}},
+                         {"max_tilt_rad", 1.1},
+                         {"error_tau_s", 0.3},
+                         {"max_axis_correction_m_s", 0.3}}}}},
                      {"actuators", {{"limit", limit}}},
                      // T200 at 20 V (docs/allocation.md): 3900 rev/min, 6.7 / 5.05 kgf, 1.10 N m, b = 0.30 m.
                      {"thrusters",

@@ -20,7 +20,7 @@ VEHICLE = ["m", "W", "B", "z_B", "I_x", "I_y", "I_z", "X_udot", "Y_vdot", "Z_wdo
 LIMIT = ["U1_N", "U2_Nm", "U3_Nm"]
 CHANNEL = ["beta", "a", "b", "h", "boundary"]
 FLATNESS = ["k_pos", "k_vel", "observer_rad_s", "max_current_m_s", "max_current_rate_m_s2",
-            "max_offset_rad", "max_tilt_rad"]
+            "max_offset_rad", "max_tilt_rad", "error_tau_s", "max_axis_correction_m_s"]
 # controller.outer_law's names and their enumerators (quv/control/flat_outer_law.hpp), the paper's first.
 OUTER_LAWS = {"paper": "OuterLawKind::Paper", "flatness": "OuterLawKind::Flatness"}
 THRUSTERS = ["C_T_fwd", "C_T_rev", "C_Q", "b", "omega_max_rad_s", "tau_m_s"]
@@ -135,8 +135,8 @@ def header(doc, source):
         'static_assert(kFlatness.k_pos > 0 && kFlatness.k_vel > 0 && kFlatness.observer_rate >= 0 && kFlatness.max_current >= 0 &&',
         '              kFlatness.max_current_rate > 0 &&',
         '              kFlatness.max_offset > 0 && kFlatness.max_offset < 1.5707963267948966 &&',
-        '              kFlatness.max_tilt > 0 && kFlatness.max_tilt < 1.5707963267948966,',
-        '              "controller.flatness: k_pos, k_vel positive, observer_rad_s, max_current_m_s not negative, max_current_rate_m_s2 positive, max_offset_rad and max_tilt_rad in (0, pi/2)");',
+        '              kFlatness.max_tilt > 0 && kFlatness.max_tilt < 1.5707963267948966 && kFlatness.error_tau >= 0 && kFlatness.max_axis_correction > 0,',
+        '              "controller.flatness: k_pos, k_vel positive, observer_rad_s, max_current_m_s, error_tau_s not negative, max_current_rate_m_s2, max_axis_correction_m_s positive, max_offset_rad and max_tilt_rad in (0, pi/2)");',
         'static_assert(valid_channel(kNitsmc.ch[0]) && valid_channel(kNitsmc.ch[1]) && valid_channel(kNitsmc.ch[2]),',
         '              "controller.nitsmc: beta, boundary > 0, h >= 0, a and b odd with 1 < a/b < 2 (eq. 26)");',
         'static_assert(kBsc.c[0] > 0 && kBsc.c[1] > 0 && kBsc.c[2] > 0, "controller.bsc: gains positive");',

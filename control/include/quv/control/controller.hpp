@@ -112,6 +112,7 @@ template <class T, class InnerLoop> class TrackingController {
       // law's state moves in a copy, kept only if the step is accepted (the paper's law copies
       // nothing).
       flat_next_ = flat_;
+      filter_position_error(flat_next_, x, ref, dt_s, cfg_.flatness);
       FlatAngles<T> c =
           flat_attitude_angles(cfg_.model, x, vt, ref, out.desired, flat_next_, cfg_.flatness, cfg_.reference.max_tilt);
       if (c.solved) {
@@ -122,7 +123,8 @@ template <class T, class InnerLoop> class TrackingController {
       }
       out.error = tracking_error(x, vt, ref, out.desired);
       et = error_trig(vt, out.desired);
-      out.alpha = flat_virtual_control(x, vt, ref, out.desired, et, out.error, cfg_.outer);
+      out.alpha = flat_virtual_control(x, vt, ref, out.desired, et, out.error, cfg_.outer,
+                                       cfg_.flatness.max_axis_correction);
     } else {
       out.error = tracking_error(x, vt, ref, out.desired);
       et = error_trig(vt, out.desired);

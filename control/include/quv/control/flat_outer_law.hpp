@@ -51,9 +51,12 @@ template <class T> struct FlatnessGains {
   T max_tilt;     // |θ_c|, |φ_c| at most this, rad (and at most the reference's limit): a margin
                   // below the 1.5 rad at which the controller rejects the navigation state, which a
                   // command at 1.4 rad overshoots in a strong current on the aggressive curve
+  T error_tau;    // time constant of the low-pass on the position error fed back, s; 0: none
+  T max_axis_correction;  // |k1 ζ^B| in α_w at most this off the hover, m/s
 
   template <class U> constexpr FlatnessGains<U> cast() const {
-    return {U(k_pos), U(k_vel), U(observer_rate), U(max_current), U(max_current_rate), U(max_offset), U(max_tilt)};
+    return {U(k_pos),      U(k_vel),    U(observer_rate), U(max_current),          U(max_current_rate),
+            U(max_offset), U(max_tilt), U(error_tau),     U(max_axis_correction)};
   }
 };
 
@@ -65,6 +68,9 @@ template <class T> struct FlatnessState {
   T current[3];  // that force read as a horizontal current, earth frame, m/s (ζ: 0)
   T theta_smooth, phi_smooth;
   bool smooth_primed;
+  bool observer_primed;  // nu_hat has been seeded from a measurement (update_current_estimate)
+  T error[3];            // the position error after its low-pass (filter_position_error), m
+  bool error_primed;
 };
 
 /// The commanded attitude, rad, and whether the offset limit cut it. Not `solved`: hover, or a
@@ -89,10 +95,13 @@ template <class T> T sideslip_ratio(T n, T r) { return sm::clamp(n / r, T(-0.5),
 }  // namespace flat_detail
 
 /// Earth-frame velocity over ground, J1(φ, θ, 0) (u, v, w).
+template <class T> void earth_velocity(T u, T vv, T w, const VehicleTrig<T>& v, T (&V)[3]) {
+  V[0] = v.ctheta * u + v.sphi * v.stheta * vv + v.cphi * v.stheta * w;
+  V[1] = v.cphi * vv - v.sphi * w;
+  V[2] = -v.stheta * u + v.ctheta * v.sphi * vv + v.ctheta * v.cphi * w;
+}
 template <class T> void earth_velocity(const NavState<T>& x, const VehicleTrig<T>& v, T (&V)[3]) {
-  V[0] = v.ctheta * x.u + v.sphi * v.stheta * x.v + v.cphi * v.stheta * x.w;
-  V[1] = v.cphi * x.v - v.sphi * x.w;
-  V[2] = -v.stheta * x.u + v.ctheta * v.sphi * x.v + v.ctheta * v.cphi * x.w;
+  earth_velocity(x.u, x.v, x.w, v, V);
 }
 
 namespace flat_detail {
@@ -159,16 +168,27 @@ template <class T>
   rows.X_u = vp.X_u;
   rows.Y_v = vp.Y_v;
   const T Mz = vp.m - vp.Z_wdot;
+  // The sideslip the law reads: the observer's (û, v̂) once it runs, not the measured (u, v). The
+  // observer follows the model's rows and corrects toward the measurement with its own bandwidth
+  // (2ω), so navigation noise and the inner loop's period-two ripple reach the command through a
+  // filter of about 2ω = 3 rad/s, while the rows' own motion passes without lag. The gain from a
+  // velocity error across the axis to the pitch command is |M_x k_vel + X_u| / |A| with
+  // |A| ≈ |X_u| |V| ≈ 5 N, about 4 rad per m/s on the paper's curves: 1 cm/s of noise read raw is
+  // 0.04 rad of command (docs/outer_law.md, "Noise").
+  const bool filtered = g.observer_rate > T(0) && s.observer_primed;
+  const T u_s = filtered ? s.nu_hat[0] : x.u, v_s = filtered ? s.nu_hat[1] : x.v;
   const T q_ff = d.theta_d_dot / vt.cphi;
   const T p_ff = d.phi_d_dot - q_ff * vt.sphi * vt.ttheta;
   const T wx = d.phi_d_dot, wy = q_ff * vt.cphi * vt.cphi, wz = -q_ff * vt.sphi * vt.cphi;
-  rows.Nx = rows.Mx * (wy * x.w - wz * x.v) - Mz * q_ff * x.w;
-  rows.Ny = rows.My * (wz * x.u - wx * x.w) + Mz * p_ff * x.w;
-
+  rows.Nx = rows.Mx * (wy * x.w - wz * v_s) - Mz * q_ff * x.w;
+  rows.Ny = rows.My * (wz * u_s - wx * x.w) + Mz * p_ff * x.w;
 
   T V[3];
-  earth_velocity(x, vt, V);
-  const T e[3] = {x.xi - ref.pos[0], x.eta - ref.pos[1], x.zeta - ref.pos[2]};
+  earth_velocity(u_s, v_s, x.w, vt, V);
+  // The position error after its low-pass once filter_position_error has run, else the raw one.
+  T e[3] = {x.xi - ref.pos[0], x.eta - ref.pos[1], x.zeta - ref.pos[2]};
+  if (s.error_primed)
+    for (int i = 0; i < 3; ++i) e[i] = s.error[i];
   T a_ff[3], w_ff[3], a_r[3], w[3];
   for (int i = 0; i < 3; ++i) {
     a_ff[i] = ref.acc[i];
@@ -238,16 +258,37 @@ template <class T> void smooth_attitude(FlatnessState<T>& s, T& theta, T& phi, T
   phi = s.phi_smooth;
 }
 
+/// The position error the law feeds back, through a first-order low-pass of time constant
+/// g.error_tau (gain 1 − exp(−dt/τ)); τ = 0 passes it. The navigation's position noise, and the
+/// per-sample steps of its wandering bias, reach the command through k_pos M_x / |A|, about
+/// 1.2 rad per metre on the paper's curves (the pitch-plane drag is weak: |X_u| |V| ≈ 5 N): ten times
+/// the paper law's w_d / k3. τ = 0.3 s is a pole at 3.3 rad/s, twelve times the lateral loop's
+/// 0.28 rad/s: 5° of phase there. The first call passes the error.
+template <class T>
+[[gnu::noinline]] void filter_position_error(FlatnessState<T>& s, const NavState<T>& x, const TrajectoryPoint<T>& ref, T dt_s,
+                           const FlatnessGains<T>& g) {
+  const T e[3] = {x.xi - ref.pos[0], x.eta - ref.pos[1], x.zeta - ref.pos[2]};
+  const T gain = g.error_tau > T(0) && s.error_primed ? T(1) - sm::exp(-dt_s / g.error_tau) : T(1);
+  for (int i = 0; i < 3; ++i) s.error[i] += gain * (e[i] - s.error[i]);
+  s.error_primed = true;
+}
+
 /// The virtual controls for a commanded attitude c: φ̇ = φ̇_d − k2 sin(φ − φ_c),
-/// θ̇ = θ̇_d − k3 sin(θ − θ_c) through eq. (5), and the paper's α_w = n·v_d − k1 ζ^B.
+/// θ̇ = θ̇_d − k3 sin(θ − θ_c) through eq. (5), and α_w = n·v_d − sat(k1 ζ^B), the paper's with
+/// its position term held within ±max_axis_correction (m/s) except in hover.
 /// `e` holds the position error in the body frame and the attitude error to the command.
 template <class T>
 [[gnu::noinline]] VirtualControl<T> flat_virtual_control(const NavState<T>& x, const VehicleTrig<T>& v, const TrajectoryPoint<T>& ref,
                                        const DesiredMotion<T>& c, const ErrorTrig<T>& et, const TrackingError<T>& e,
-                                       const OuterGains<T>& g) {
+                                       const OuterGains<T>& g, T max_axis_correction) {
   const T n_dot_vd = v.cphi * v.stheta * ref.vel[0] - v.sphi * ref.vel[1] + v.cphi * v.ctheta * ref.vel[2];
   VirtualControl<T> a;
-  a.alpha_w = sm::clamp(n_dot_vd - g.k1 * e.zeta_b, -g.max_travel_speed, g.max_travel_speed);
+  // Off the hover, the position term is held within ±max_axis_correction (docs/outer_law.md,
+  // "The along-axis correction"): leaning into a cross-current, the axis takes up part of the
+  // lateral error, and k1 = 4 /s closing it along the axis at up to 2.75 m/s swung the vehicle
+  // through the water (w from −1 to +1.5 m/s, thrust reversing every few seconds).
+  const T lim = (c.flags & kRefHover) ? g.max_travel_speed : max_axis_correction;
+  a.alpha_w = sm::clamp(n_dot_vd - sm::clamp(g.k1 * e.zeta_b, -lim, lim), -g.max_travel_speed, g.max_travel_speed);
   a.alpha_p = c.phi_d_dot - x.q * v.sphi * v.ttheta - g.k2 * et.sphi_e;
   a.alpha_q = (c.theta_d_dot - g.k3 * et.stheta_e) / v.cphi;
   return a;
@@ -272,6 +313,11 @@ template <class T>
   const T accel[2] = {(vp.X_u * x.u - Mz * x.q * x.w + s.force[0]) / Mx,
                       (vp.Y_v * x.v + Mz * x.p * x.w + s.force[1]) / My};
   const T nu[2] = {x.u, x.v};
+  if (!s.observer_primed) {  // the first measurement seeds the estimate: no kick at the start
+    s.nu_hat[0] = nu[0];
+    s.nu_hat[1] = nu[1];
+    s.observer_primed = true;
+  }
   const T M[2] = {Mx, My};
   const T D[2] = {-vp.X_u, -vp.Y_v};
   const T w = g.observer_rate;
