@@ -82,7 +82,7 @@ TEST(FlatnessLaw, ThePapersLawStaysTheDefault) {
 // Navigation noise reaches the command filtered (docs/outer_law.md, "Noise"): the law reads the
 // observer's sideslip (û, v̂) and a low-passed position error. Campaign run 3 (seed 1, helix,
 // NITSMC): velocity noise 5.3 mm/s, little else. Read raw, the commanded pitch moved 3.0 mrad per
-// step and the pitch moment 1.05 N m per step; filtered 0.8 mrad and 0.45 N m (the paper's law:
+// step and the pitch moment 1.05 N m per step; filtered 0.33 mrad and 0.45 N m (the paper's law:
 // 0.02 mrad and 0.20 N m; its command does not read the velocity).
 TEST(FlatnessLaw, NavigationNoiseReachesTheCommandFiltered) {
   CampaignSettings s;
@@ -105,7 +105,7 @@ TEST(FlatnessLaw, NavigationNoiseReachesTheCommandFiltered) {
               sum.mean_abs_dU_after_100s[2],
               std::max({largest_abs(sum.error_band_after_100s[0]), largest_abs(sum.error_band_after_100s[1]),
                         largest_abs(sum.error_band_after_100s[2])}));
-  EXPECT_LT(dtheta, 1.2e-3);
+  EXPECT_LT(dtheta, 0.6e-3);
   EXPECT_LT(sum.mean_abs_dU_after_100s[2], 0.6);
   for (int i = 0; i < 3; ++i) EXPECT_LT(largest_abs(sum.error_band_after_100s[i]), 0.03) << i;
 }
