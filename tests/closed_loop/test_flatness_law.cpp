@@ -110,5 +110,30 @@ TEST(FlatnessLaw, NavigationNoiseReachesTheCommandFiltered) {
   for (int i = 0; i < 3; ++i) EXPECT_LT(largest_abs(sum.error_band_after_100s[i]), 0.03) << i;
 }
 
+// The held along-axis term (docs/outer_law.md, step 7). Campaign run 4 (seed 1, helix, NITSMC)
+// with its 0.24 m/s cross-current alone (exact model, no noise, no bias, no delay): with k1 ζ^B
+// free to 2.75 m/s the vehicle swung along its leaning axis for the whole run and ended 9.1 m
+// off. And the aggressive-curve runs BSC lost on this law before (33, 62, 92, 104, 105 of the
+// 200-run campaign, all conditions): none is lost now, four stay within 2 m.
+TEST(FlatnessLaw, ACrossCurrentDoesNotSwingTheVehicleAlongItsAxis) {
+  CampaignSettings s;
+  SimParams base;
+  base.controller.outer_law = OuterLawKind::Flatness;
+  RunConditions c = draw_conditions(s, 4);
+  ASSERT_NEAR(c.current_speed_m_s, 0.237, 0.001) << "the campaign's run 4";
+  c.nav_position_m = c.nav_attitude_rad = c.nav_velocity_m_s = c.nav_rate_rad_s = c.nav_bias_m = c.delay_s = 0;
+  SimParams p = apply_conditions(base, c);
+  p.controller.model = base.controller.model;
+  const ControllerOutcome alone = fly(s, p, ControllerKind::Nitsmc);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(alone.max_abs_error_m[i], 0.3) << i;
+  s.scenario = ScenarioKind::Aggressive;
+  for (int run : {33, 62, 92, 104, 105}) {
+    const ControllerOutcome o = fly(s, apply_conditions(base, draw_conditions(s, run)), ControllerKind::Bsc);
+    EXPECT_FALSE(o.lost) << "run " << run;
+    // Run 33 is the campaign's worst BSC run on this curve: 16.0 m on ξ (0.29 m/s), not lost.
+    for (int i = 0; i < 3; ++i) EXPECT_LT(o.max_abs_error_m[i], run == 33 ? 17.0 : 2.0) << "run " << run << ", axis " << i;
+  }
+}
+
 }  // namespace
 }  // namespace quv::sim
