@@ -111,26 +111,10 @@ template <class T, class InnerLoop> class TrackingController {
     // The attitude's trig once for the whole step (attitude_trig.hpp).
     const VehicleTrig<T> vt = vehicle_trig(x.phi, x.theta);
     ErrorTrig<T> et;
-    const FilterGain<T> filter_gain = DerivativeFilter<T>::gain(dt_s, cfg_.filter_tau_s);
+    const FilterGain<T>& filter_gain = filter_gain_for(dt_s);
     const bool flat_law = cfg_.outer_law == OuterLawKind::Flatness;
     if (flat_law) {
-      // The attitude to track is the law's command; the log and BSC's coupling terms see it. The
-      // law's state moves in a copy, kept only if the step is accepted (the paper's law copies
-      // nothing).
-      flat_next_ = flat_;
-      filter_position_error(flat_next_, x, ref, dt_s, cfg_.flatness);
-      FlatAngles<T> c =
-          flat_attitude_angles(cfg_.model, x, vt, ref, out.desired, flat_next_, cfg_.flatness, cfg_.reference.max_tilt);
-      if (c.solved) {
-        smooth_attitude(flat_next_, c.theta, c.phi, filter_gain.fraction);
-        out.desired = flat_motion(out.desired, c.theta, c.phi);
-      } else {
-        flat_next_.smooth_primed = false;
-      }
-      out.error = tracking_error(x, vt, ref, out.desired);
-      et = error_trig(vt, out.desired);
-      out.alpha = flat_virtual_control(x, vt, ref, out.desired, et, out.error, cfg_.outer,
-                                       cfg_.flatness.max_axis_correction);
+      et = flatness_outer_law(x, vt, ref, dt_s, filter_gain.fraction, out);
     } else {
       out.error = tracking_error(x, vt, ref, out.desired);
       et = error_trig(vt, out.desired);
@@ -206,6 +190,7 @@ template <class T, class InnerLoop> class TrackingController {
   /// second one on the stack (on the MCU, a parameter set over the bus).
   void configure(const ControllerConfig<T>& cfg, const typename InnerLoop::Gains& gains) {
     cfg_ = cfg;
+    gain_dt_s_ = T(-1);  // τ may have changed
     inner_ = InnerLoop(gains);
     reset();
   }
@@ -217,6 +202,41 @@ template <class T, class InnerLoop> class TrackingController {
 
  private:
   static T limit(T u, T lim) { return sm::clamp(u, -lim, lim); }
+
+  // The α̇ filters' gain for this step's dt: an exp() and a division, formed again only when dt
+  // changes (a periodic loop forms it once). A pure function of dt and τ, so the result is the same
+  // bits either way.
+  const FilterGain<T>& filter_gain_for(T dt_s) {
+    if (!(dt_s == gain_dt_s_)) {
+      gain_ = DerivativeFilter<T>::gain(dt_s, cfg_.filter_tau_s);
+      gain_dt_s_ = dt_s;
+    }
+    return gain_;
+  }
+
+  // The flatness law's outer step (flat_outer_law.hpp): out.desired becomes the law's attitude
+  // command, out.error and out.alpha follow from it; returns the errors' trig. The attitude to track
+  // is the law's command, so the log and BSC's coupling terms see it. The law's state moves in a
+  // copy, kept only if the step is accepted. Out of line: what it inlines must not shape the
+  // paper's law, the default, which the MCU's instruction count measures.
+  [[gnu::noinline]] ErrorTrig<T> flatness_outer_law(const NavState<T>& x, const VehicleTrig<T>& vt,
+                                                     const TrajectoryPoint<T>& ref, T dt_s, T smoothing,
+                                                     ControlOutput<T>& out) {
+    flat_next_ = flat_;
+    filter_position_error(flat_next_, x, ref, dt_s, cfg_.flatness);
+    FlatAngles<T> c =
+        flat_attitude_angles(cfg_.model, x, vt, ref, out.desired, flat_next_, cfg_.flatness, cfg_.reference.max_tilt);
+    if (c.solved) {
+      smooth_attitude(flat_next_, c.theta, c.phi, smoothing);
+      out.desired = flat_motion(out.desired, c.theta, c.phi);
+    } else {
+      flat_next_.smooth_primed = false;
+    }
+    out.error = tracking_error(x, vt, ref, out.desired);
+    const ErrorTrig<T> et = error_trig(vt, out.desired);
+    out.alpha = flat_virtual_control(x, vt, ref, out.desired, et, out.error, cfg_.outer, cfg_.flatness.max_axis_correction);
+    return et;
+  }
 
   // Whether a saturation fed the demand or the state the step moved. The state then forgets its
   // flags, which are sticky: an integral saturated once would otherwise flag every later step. In
@@ -282,6 +302,8 @@ template <class T, class InnerLoop> class TrackingController {
   bool pending_valid_{false};
   bool last_step_accepted_{false};
   uint32_t saturated_steps_{0};
+  T gain_dt_s_{-1};  // the dt gain_ was formed for (-1: none yet; dt > 0 always)
+  FilterGain<T> gain_{};
 };
 
 }  // namespace quv
