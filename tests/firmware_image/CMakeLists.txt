@@ -7,7 +7,7 @@ add_test(NAME firmware.build_stm32f405
 set_tests_properties(firmware.build_stm32f405 PROPERTIES FIXTURES_SETUP stm32f405_images
                      LABELS "firmware;qemu;pil" TIMEOUT 1800)
 # The Cortex-M3 images (preset stm32f205, QEMU netduino2): built, so that the preset does not rot
-# before its fixed-point loop and tests come (issue 7); tools/insn-count.sh --target stm32f205.
+# before its fixed-point tests come (issue 7); tools/insn-count.sh --target stm32f205 [--scalar fixed].
 add_test(NAME firmware.build_stm32f205
          COMMAND bash -c "cmake --preset stm32f205 >/dev/null && cmake --build --preset stm32f205"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
