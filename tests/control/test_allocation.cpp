@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "allocation_by_hand.hpp"
 #include "quv/control/allocation.hpp"
 #include "quv/control/thruster_params.hpp"
 
@@ -18,26 +19,8 @@ namespace {
 
 using P = ThrusterParams<double>;
 
-struct Hand {
-  double U1, U2, U3, N;
-};
-
-// Eq. (14) as printed, with Ω_i² replaced by the signed thrust of each propeller over C_T, and
-// N from the spin directions: M1, M3 clockwise (+ reaction on the hull), M2, M4 counter-clockwise.
-Hand hand_forward(const P& p, const double om[4]) {
-  double t[4], x[4];
-  for (int i = 0; i < 4; ++i) {
-    x[i] = om[i] * std::fabs(om[i]);
-    t[i] = (om[i] >= 0.0 ? p.C_T_fwd : p.C_T_rev) * x[i];
-  }
-  const double k = std::sqrt(2.0) * p.b / 2.0;
-  Hand h;
-  h.U1 = t[0] + t[1] + t[2] + t[3];
-  h.U2 = -k * (t[0] - t[1] - t[2] + t[3]);
-  h.U3 = -k * (t[0] + t[1] - t[2] - t[3]);
-  h.N = p.C_Q * (x[0] - x[1] + x[2] - x[3]);
-  return h;
-}
+using Hand = test::HandWrench;
+using test::hand_forward;
 
 double hand_thrust(const P& p, double om) { return (om >= 0.0 ? p.C_T_fwd : p.C_T_rev) * om * std::fabs(om); }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 
+#include "allocation_by_hand.hpp"
 #include "quv/control/yaw_allocation.hpp"
 
 namespace quv {
@@ -16,20 +17,8 @@ namespace {
 
 using P = ThrusterParams<double>;
 
-struct Hand {
-  double U1, U2, U3, N;
-};
-
-Hand hand_forward(const P& p, const double om[4]) {
-  double t[4], x[4];
-  for (int i = 0; i < 4; ++i) {
-    x[i] = om[i] * std::fabs(om[i]);
-    t[i] = (om[i] >= 0.0 ? p.C_T_fwd : p.C_T_rev) * x[i];
-  }
-  const double k = std::sqrt(2.0) * p.b / 2.0;
-  return {t[0] + t[1] + t[2] + t[3], -k * (t[0] - t[1] - t[2] + t[3]), -k * (t[0] + t[1] - t[2] - t[3]),
-          p.C_Q * (x[0] - x[1] + x[2] - x[3])};
-}
+using Hand = test::HandWrench;
+using test::hand_forward;
 
 bool same_bits(const AllocationResult<double>& a, const AllocationResult<double>& b) {
   for (int i = 0; i < 4; ++i)

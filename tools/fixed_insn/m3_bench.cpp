@@ -9,6 +9,7 @@
 #include "quv/control/controller.hpp"
 #include "quv/control/nitsmc.hpp"
 #include "quv/control/paper_defaults.hpp"
+#include "quv/control/scalar_bridge.hpp"
 #include "quv/control/trajectories.hpp"
 #include "quv/cortex_m/semihosting.hpp"
 #include "quv/cortex_m/startup.hpp"
@@ -91,14 +92,7 @@ template <class T> NavState<T> helix_state(double t) {
           T(0.01),            T(-0.02),           T(d.w_d + 0.01),    T(0.004),           T(-0.003)};
 }
 template <class T> TrajectoryPoint<T> helix_point(double t) {
-  const TrajectoryPoint<double> r = builtin_trajectory(BuiltinTrajectory::Helix, t);
-  TrajectoryPoint<T> o;
-  for (int i = 0; i < 3; ++i) {
-    o.pos[i] = T(r.pos[i]);
-    o.vel[i] = T(r.vel[i]);
-    o.acc[i] = T(r.acc[i]);
-  }
-  return o;
+  return convert<T>(builtin_trajectory(BuiltinTrajectory::Helix, t));
 }
 
 template <class T, class Loop> void count_law(const char* name, const typename Loop::Gains& gains) {

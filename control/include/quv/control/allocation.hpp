@@ -159,21 +159,22 @@ template <class T> T thrust_at_level(const ThrusterParams<T>& p, T y, T D_A, T D
   return pair_sum(p, y, D_A) + pair_sum(p, y, D_B);
 }
 
-// The level y with U1(y) = U1 (no limits). U1(y) is strictly increasing and linear between the
-// four breakpoints, with slope 2 C_T_fwd above all of them and 2 C_T_rev below.
-template <class T> T level_for_thrust(const ThrusterParams<T>& p, T U1, T D_A, T D_B) {
-  const T a = sm::abs(D_A), b = sm::abs(D_B);
-  T bp[4] = {-a / p.C_T_rev, -b / p.C_T_rev, a / p.C_T_fwd, b / p.C_T_fwd};
-  for (int i = 1; i < 4; ++i)  // insertion sort of four values
+// Four breakpoints in increasing order (an insertion sort of four values).
+template <class T> void sort_breakpoints(T (&bp)[4]) {
+  for (int i = 1; i < 4; ++i)
     for (int j = i; j > 0 && bp[j - 1] > bp[j]; --j) {
       const T t = bp[j];
       bp[j] = bp[j - 1];
       bp[j - 1] = t;
     }
-  T f[4];
-  for (int i = 0; i < 4; ++i) f[i] = thrust_at_level(p, bp[i], D_A, D_B);
-  if (U1 >= f[3]) return U1 / (T(2) * p.C_T_fwd);  // all four thrusts ≥ 0
-  if (U1 <= f[0]) return U1 / (T(2) * p.C_T_rev);  // all four ≤ 0
+}
+
+// The level y with U1(y) = U1 for a U1(y) strictly increasing and linear between the sorted
+// breakpoints bp, where it is f, with slope 2 C_T_fwd above all of them (all four thrusts ≥ 0) and
+// 2 C_T_rev below (all four ≤ 0).
+template <class T> T level_between_breakpoints(const ThrusterParams<T>& p, T U1, const T (&bp)[4], const T (&f)[4]) {
+  if (U1 >= f[3]) return U1 / (T(2) * p.C_T_fwd);
+  if (U1 <= f[0]) return U1 / (T(2) * p.C_T_rev);
   for (int i = 0; i < 3; ++i) {
     if (U1 <= f[i + 1]) {
       const T df = f[i + 1] - f[i];
@@ -182,6 +183,16 @@ template <class T> T level_for_thrust(const ThrusterParams<T>& p, T U1, T D_A, T
     }
   }
   return bp[3];  // not reached
+}
+
+// The level y with U1(y) = U1 (no limits): the breakpoints are where a thrust changes sign.
+template <class T> T level_for_thrust(const ThrusterParams<T>& p, T U1, T D_A, T D_B) {
+  const T a = sm::abs(D_A), b = sm::abs(D_B);
+  T bp[4] = {-a / p.C_T_rev, -b / p.C_T_rev, a / p.C_T_fwd, b / p.C_T_fwd};
+  sort_breakpoints(bp);
+  T f[4];
+  for (int i = 0; i < 4; ++i) f[i] = thrust_at_level(p, bp[i], D_A, D_B);
+  return level_between_breakpoints(p, U1, bp, f);
 }
 
 // Feasible levels of one pair with difference D (|D| ≤ F + R): its larger thrust at +F (upper

@@ -44,24 +44,10 @@ template <class T> T thrust_at_level_yaw(const ThrusterParams<T>& p, T y, T n, T
 template <class T> T level_for_thrust_yaw(const ThrusterParams<T>& p, T U1, T n, T D_A, T D_B) {
   const T a = sm::abs(D_A), b = sm::abs(D_B);
   T bp[4] = {-a / p.C_T_rev - n, -b / p.C_T_rev + n, a / p.C_T_fwd - n, b / p.C_T_fwd + n};
-  for (int i = 1; i < 4; ++i)
-    for (int j = i; j > 0 && bp[j - 1] > bp[j]; --j) {
-      const T t = bp[j];
-      bp[j] = bp[j - 1];
-      bp[j - 1] = t;
-    }
+  sort_breakpoints(bp);
   T f[4];
   for (int i = 0; i < 4; ++i) f[i] = thrust_at_level_yaw(p, bp[i], n, D_A, D_B);
-  if (U1 >= f[3]) return U1 / (T(2) * p.C_T_fwd);
-  if (U1 <= f[0]) return U1 / (T(2) * p.C_T_rev);
-  for (int i = 0; i < 3; ++i) {
-    if (U1 <= f[i + 1]) {
-      const T df = f[i + 1] - f[i];
-      if (!(df > T(0))) return bp[i];
-      return bp[i] + (U1 - f[i]) * (bp[i + 1] - bp[i]) / df;
-    }
-  }
-  return bp[3];  // not reached
+  return level_between_breakpoints(p, U1, bp, f);
 }
 
 // The yaws n = (y_A − y_B)/2 with which U1 is exactly attainable inside the box
