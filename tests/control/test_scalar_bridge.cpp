@@ -121,6 +121,34 @@ TEST(ScalarBridge, DepthStepReferenceIsBoundedAndFlaggedForFixedOnly) {
   EXPECT_EQ(fixed.bounded_steps(), 0u);
 }
 
+// step_command() is step() read back only as far as the flight controller uses it: the same wrench,
+// demand and flags, in fixed point from a twin bridge and in float from the plain law.
+TEST(ScalarBridge, StepCommandIsTheStepsWrenchDemandAndFlags) {
+  const quv::ControllerConfig<float> cfg = quv::default_controller_config().cast<float>();
+  const quv::NitsmcGains<float> g = quv::default_nitsmc_gains().cast<float>();
+  ScalarBridge<LawFixed, quv::NitsmcInnerLoop> full(cfg, g), command(cfg, g);
+  ScalarBridge<float, quv::NitsmcInnerLoop> plain_full(cfg, g), plain_command(cfg, g);
+  for (int k = 0; k < 200; ++k) {
+    const double t = 50.0 + 0.01 * k;
+    const NavState<float> x = quv::convert<float>(near_helix(t));
+    TrajectoryPoint<float> ref = quv::convert<float>(quv::builtin_trajectory(quv::BuiltinTrajectory::Helix, t));
+    if (k == 100) ref.vel[2] = 700.0f;  // one bounded step
+    const ControlOutput<float> a = full.step(x, ref, 0.01f);
+    const quv::ControlCommand<float> b = command.step_command(x, ref, 0.01f);
+    ASSERT_EQ(a.flags, b.flags) << k;
+    ASSERT_EQ(a.ok(), b.ok()) << k;
+    ASSERT_EQ(a.U.U1, b.U.U1) << k;
+    ASSERT_EQ(a.U.U3, b.U.U3) << k;
+    ASSERT_EQ(a.U_demand.U2, b.U_demand.U2) << k;
+    const ControlOutput<float> c = plain_full.step(x, ref, 0.01f);
+    const quv::ControlCommand<float> d = plain_command.step_command(x, ref, 0.01f);
+    ASSERT_EQ(c.flags, d.flags) << k;
+    ASSERT_EQ(c.U.U2, d.U.U2) << k;
+  }
+  EXPECT_EQ(command.bounded_steps(), 1u);
+  EXPECT_EQ(full.bounded_steps(), 1u);
+}
+
 // convert() keeps every field: double -> float -> double gives each value rounded to float.
 TEST(ScalarBridge, ConvertKeepsEveryField) {
   quv::DesiredMotion<double> d{};

@@ -357,7 +357,12 @@ StepOutput FlightController::step(uint64_t now_us) {
 
   // Built in place, every field set (a fresh StepOutput is a memset, and a copy to keep it).
   StepOutput& out = last_output_;
+#if QUV_FC_LAW_FIXED
+  // Only the wrench, the demand and the flags come back into float (ScalarBridge::step_command).
+  const ControlCommand<Scalar> c = law_.step_command(nav_, reference(now_us), dt_s);
+#else
   const ControlOutput<Scalar> c = law_.step(nav_, reference(now_us), dt_s);
+#endif
   ++counters_.control_steps;
   for (int16_t& r : out.raw) r = 0;
   out.controller_ran = true;

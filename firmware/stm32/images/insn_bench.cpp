@@ -208,7 +208,11 @@ int main() {
     const NavState<float> x{r.x[0], r.x[1], r.x[2], r.x[3], r.x[4], r.x[5], r.x[6], r.x[7], r.x[8], r.x[9]};
     const TrajectoryPoint<float> ref = fw::builtin_point(run, r.t_us);
     uint32_t c = stm32::InstructionCounter::now();
+#if QUV_FC_LAW_FIXED
+    const ControlCommand<float> out = law.step_command(x, ref, 0.01f);  // as the flight controller steps it
+#else
     const ControlOutput<float> out = law.step(x, ref, 0.01f);
+#endif
     g_law[k - 1] = counter.since(c);
     c = stm32::InstructionCounter::now();
     AllocationResult<float> a;

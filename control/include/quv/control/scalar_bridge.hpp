@@ -60,6 +60,15 @@ template <class To, class From> TrackingError<To> convert(const TrackingError<Fr
 template <class To, class From> VirtualControl<To> convert(const VirtualControl<From>& a) {
   return {To(a.alpha_w), To(a.alpha_p), To(a.alpha_q)};
 }
+/// What a step applies: the wrench after the output limit, the law's demand, and the flags.
+template <class T> struct ControlCommand {
+  Wrench<T> U;
+  Wrench<T> U_demand;
+  unsigned flags;
+  bool ok() const { return (flags & kCtrlRejected) == 0; }
+};
+template <class T> ControlCommand<T> command_of(const ControlOutput<T>& o) { return {o.U, o.U_demand, o.flags}; }
+
 template <class To, class From> ControlOutput<To> convert(const ControlOutput<From>& o) {
   ControlOutput<To> r;
   r.U = convert<To>(o.U);
@@ -107,24 +116,23 @@ template <class Inside, template <class> class InnerLoop> class ScalarBridge {
     if constexpr (std::is_same<Inside, Outside>::value) {
       return law_.step(x, ref, dt_s);
     } else {
-      NavState<Outside> rel = x;
-      rel.xi -= ref.pos[0];
-      rel.eta -= ref.pos[1];
-      rel.zeta -= ref.pos[2];
-      TrajectoryPoint<Outside> at_origin = ref;
       bool bounded = false;
-      for (int i = 0; i < 3; ++i) {
-        at_origin.pos[i] = Outside(0);
-        bounded = bound(at_origin.vel[i], Outside(ReferenceRange<Inside>::max_speed())) || bounded;
-        bounded = bound(at_origin.acc[i], Outside(ReferenceRange<Inside>::max_accel())) || bounded;
-      }
-      ControlOutput<Outside> out =
-          convert<Outside>(law_.step(convert<Inside>(rel), convert<Inside>(at_origin), Inside(dt_s)));
-      if (bounded) {
-        out.flags |= kCtrlReferenceBounded;
-        ++bounded_steps_;
-      }
+      ControlOutput<Outside> out = convert<Outside>(step_inside(x, ref, dt_s, bounded));
+      if (bounded) out.flags |= kCtrlReferenceBounded;
       return out;
+    }
+  }
+
+  /// The same step, read back only as far as a flight controller uses it: on an MCU without an FPU
+  /// each value converted back is a soft-float operation.
+  template <class Outside>
+  ControlCommand<Outside> step_command(const NavState<Outside>& x, const TrajectoryPoint<Outside>& ref, Outside dt_s) {
+    if constexpr (std::is_same<Inside, Outside>::value) {
+      return command_of(law_.step(x, ref, dt_s));
+    } else {
+      bool bounded = false;
+      const ControlOutput<Inside> in = step_inside(x, ref, dt_s, bounded);
+      return {convert<Outside>(in.U), convert<Outside>(in.U_demand), in.flags | (bounded ? kCtrlReferenceBounded : 0u)};
     }
   }
 
@@ -145,6 +153,24 @@ template <class Inside, template <class> class InnerLoop> class ScalarBridge {
   const Law& law() const { return law_; }
 
  private:
+  // The law's step on the converted state and reference (the header comment's two changes).
+  template <class Outside>
+  ControlOutput<Inside> step_inside(const NavState<Outside>& x, const TrajectoryPoint<Outside>& ref, Outside dt_s,
+                                    bool& bounded) {
+    NavState<Outside> rel = x;
+    rel.xi -= ref.pos[0];
+    rel.eta -= ref.pos[1];
+    rel.zeta -= ref.pos[2];
+    TrajectoryPoint<Outside> at_origin = ref;
+    for (int i = 0; i < 3; ++i) {
+      at_origin.pos[i] = Outside(0);
+      bounded = bound(at_origin.vel[i], Outside(ReferenceRange<Inside>::max_speed())) || bounded;
+      bounded = bound(at_origin.acc[i], Outside(ReferenceRange<Inside>::max_accel())) || bounded;
+    }
+    if (bounded) ++bounded_steps_;
+    return law_.step(convert<Inside>(rel), convert<Inside>(at_origin), Inside(dt_s));
+  }
+
   // NaN stays NaN (the law rejects it); an infinity is bounded like any other value.
   template <class Outside> static bool bound(Outside& v, Outside lim) {
     if (v > lim) {
