@@ -45,13 +45,7 @@ template <class T, template <class> class Loop> ControlOutput<T> first_step(cons
   quv::TrackingController<T, Loop<T>> c(quv::default_controller_config().cast<T>(), g);
   // The double reference, rounded: builtin_trajectory<Fixed<16>> is another trajectory, its
   // omega = 0.01 rad/s being raw 655 (-0.055 %, 5 mm of phase at 100 s; docs/fixed_point.md).
-  const TrajectoryPoint<double> rd = quv::builtin_trajectory(quv::BuiltinTrajectory::Helix, 100.0);
-  TrajectoryPoint<T> ref;
-  for (int i = 0; i < 3; ++i) {
-    ref.pos[i] = T(rd.pos[i]);
-    ref.vel[i] = T(rd.vel[i]);
-    ref.acc[i] = T(rd.acc[i]);
-  }
+  const TrajectoryPoint<T> ref = quv::convert<T>(quv::builtin_trajectory(quv::BuiltinTrajectory::Helix, 100.0));
   return c.step(helix_state<T>(), ref, T(0.01));
 }
 
@@ -83,12 +77,8 @@ TEST(FixedLaw, NitsmcFirstStepAgreesWithDouble) {
 
 TEST(FixedLaw, BacksteppingFirstStepAgreesWithDouble) {
   const quv::BacksteppingGains<double> g = quv::default_bsc_gains();
-  const auto cast = [&](auto one) {
-    using T = decltype(one);
-    return quv::BacksteppingGains<T>{{T(g.c[0]), T(g.c[1]), T(g.c[2])}};
-  };
-  expect_agreement<16, quv::BacksteppingInnerLoop>(g, cast(Fixed<16>(0)), 0.1, 0.01);
-  expect_agreement<21, quv::BacksteppingInnerLoop>(g, cast(Fixed<21>(0)), 0.004, 0.0004);
+  expect_agreement<16, quv::BacksteppingInnerLoop>(g, g.cast<Fixed<16>>(), 0.1, 0.01);
+  expect_agreement<21, quv::BacksteppingInnerLoop>(g, g.cast<Fixed<21>>(), 0.004, 0.0004);
 }
 
 // The mechanism item 3 will count with, end to end through the unchanged law: a saturated input
@@ -96,13 +86,7 @@ TEST(FixedLaw, BacksteppingFirstStepAgreesWithDouble) {
 TEST(FixedLaw, ASaturatedInputMarksTheOutputsItFedAndANanIsRejected) {
   using Q = Fixed<16>;
   const quv::NitsmcGains<Q> g = quv::default_nitsmc_gains().cast<Q>();
-  const TrajectoryPoint<double> rd = quv::builtin_trajectory(quv::BuiltinTrajectory::Helix, 100.0);
-  TrajectoryPoint<Q> ref;
-  for (int i = 0; i < 3; ++i) {
-    ref.pos[i] = Q(rd.pos[i]);
-    ref.vel[i] = Q(rd.vel[i]);
-    ref.acc[i] = Q(rd.acc[i]);
-  }
+  const TrajectoryPoint<Q> ref = quv::convert<Q>(quv::builtin_trajectory(quv::BuiltinTrajectory::Helix, 100.0));
   {
     quv::TrackingController<Q, quv::NitsmcInnerLoop<Q>> law(quv::default_controller_config().cast<Q>(), g);
     NavState<Q> x = helix_state<Q>();

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "../control/allocation_by_hand.hpp"
 #include "quv/control/allocation.hpp"
 #include "quv/control/thruster_params.hpp"
 #include "quv/sim/thrusters.hpp"
@@ -27,20 +28,10 @@ void command_all(Thrusters& th, int16_t a, int16_t b, int16_t c, int16_t d) {
   th.command_raw(raw);
 }
 
-// Eq. (14) with signed thrust and the §II-A spin directions, written out independently.
-struct Hand {
-  double U1, U2, U3, N;
-};
-Hand hand_forward(const P& p, const double om[4]) {
-  double t[4], x[4];
-  for (int i = 0; i < 4; ++i) {
-    x[i] = om[i] * std::fabs(om[i]);
-    t[i] = (om[i] >= 0.0 ? p.C_T_fwd : p.C_T_rev) * x[i];
-  }
-  const double k = std::sqrt(2.0) * p.b / 2.0;
-  return {t[0] + t[1] + t[2] + t[3], -k * (t[0] - t[1] - t[2] + t[3]), -k * (t[0] + t[1] - t[2] - t[3]),
-          p.C_Q * (x[0] - x[1] + x[2] - x[3])};
-}
+// Eq. (14) with signed thrust and the §II-A spin directions, written out independently (the
+// allocation tests' own expectation).
+using Hand = test::HandWrench;
+using test::hand_forward;
 
 TEST(Thrusters, StartAtRest) {
   Thrusters th(t200_thrusters());

@@ -196,9 +196,7 @@ int main() {
 
   // The parts on their own, on the same states: the law, the allocation, the encoding.
   // In the app's arithmetic (float, or Q15.16 in the -fixed image), as the flight controller runs them.
-  std::conditional_t<std::is_same<fw::LawArithmetic, fw::Scalar>::value, TrackingController<fw::Scalar, NitsmcInnerLoop<fw::Scalar>>,
-                     ScalarBridge<fw::LawArithmetic, NitsmcInnerLoop>>
-      law(cfg.controller, cfg.gains);
+  fw::FlightController::Law law(cfg.controller, cfg.gains);
   const fw::FlightController::Allocation allocation(cfg.thrusters);
   const fw::BuiltinRun run = fw::make_builtin_run(BuiltinTrajectory::Helix, t0, 1.0f, 1.0f);
   static BenchPort sink;

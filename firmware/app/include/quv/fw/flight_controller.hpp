@@ -90,6 +90,9 @@ struct StepOutput {
 
 class FlightController {
  public:
+  /// The law: in float the law itself; in fixed point behind the bridge (the conversions, the position shift).
+  using Law = std::conditional_t<std::is_same<LawArithmetic, Scalar>::value, TrackingController<Scalar, NitsmcInnerLoop<Scalar>>,
+                                 ScalarBridge<LawArithmetic, NitsmcInnerLoop>>;
   /// The allocation in the law's arithmetic (allocation_bridge.hpp): allocate() in a float build.
   using Allocation = AllocationIn<LawArithmetic, Scalar>;
 
@@ -140,9 +143,6 @@ class FlightController {
   const FcConfig& config() const { return cfg_; }
 
  private:
-  // In float the law itself; in fixed point behind the bridge (the conversions, the position shift).
-  using Law = std::conditional_t<std::is_same<LawArithmetic, Scalar>::value, TrackingController<Scalar, NitsmcInnerLoop<Scalar>>,
-                                 ScalarBridge<LawArithmetic, NitsmcInnerLoop>>;
   static constexpr Scalar kMaxNavPosition_m = 1.0e5f;
   static constexpr Scalar kMaxNavRate = 100.0f;
   static constexpr uint64_t kNavReorderWindow_us = 1000000;
